@@ -1,0 +1,146 @@
+"""The scene format: every key a scene may hold, its type, default and range.
+
+A scene is a TOML file that describes one physical set-up, read the same way by
+the SPH core (``sph_core``) and the finite-volume reference (``references``).
+Each section is a mapping ``key -> Field``; :mod:`sphv_common.scene` validates a
+file against it and fills in defaults, so a resolved scene names every value a
+run used.
+
+Dimensionless conventions (defined once, here):
+
+* lengths in units of the reference length ``L`` (the domain height);
+* temperatures as ``theta = (T - T0) / (T_h - T_c)``; for an ideal gas with
+  Gay-Lussac number ``Ga = 2*epsilon`` the absolute temperature is
+  ``T = T0 * (1 + 2*epsilon*theta)``;
+* ``Re = U_ref L / nu``, ``Pr = nu / kappa``, ``Pe = U_ref L / kappa``,
+  ``Ra = g beta dT L^3 / (nu kappa)``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+REQUIRED = object()
+"""Sentinel default: the key must be given."""
+
+
+@dataclass(frozen=True)
+class Field:
+    """One scene key.
+
+    ``type`` is one of ``"float"``, ``"int"``, ``"str"``, ``"bool"``,
+    ``"vec2"`` (two floats) or ``"strlist"``. ``default`` may be
+    :data:`REQUIRED` or ``None`` (optional, absent unless given).
+    """
+
+    type: str
+    default: Any
+    doc: str
+    choices: tuple | None = None
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive_minimum: bool = False
+
+
+# --- effects -------------------------------------------------------------
+EFFECTS: dict[str, str] = {
+    "pressure": "pressure gradient and density (summation or continuity) with a linear EOS",
+    "viscosity": "laminar viscous stress (needs fluid.Re)",
+    "conduction": "heat conduction (needs fluid.Pr with Re, or fluid.Pe, or Ra with Pr)",
+    "body_force": "uniform body force body_force.g",
+    "no_slip_walls": "no-slip velocity condition on every wall side",
+    "fixed_temperature_walls": "walls with thermal = 'fixed' hold their temperature",
+    "adiabatic_walls": "walls with thermal = 'adiabatic' pass no heat",
+    "buoyancy_boussinesq": "Boussinesq buoyancy -beta (T - T0) g",
+    "buoyancy_nonboussinesq": "non-Boussinesq buoyancy (1 - rho_mean/rho) g, rest volume following T",
+    "variable_properties": "viscosity and conductivity following the property law of fluid.properties",
+}
+
+# --- sections ------------------------------------------------------------
+TOP_LEVEL = {
+    "name": Field("str", REQUIRED, "short identifier of the scene"),
+    "description": Field("str", "", "one line on what the scene is"),
+    "case": Field(
+        "str", REQUIRED, "which verification case the metrics follow",
+        choices=("conduction", "taylor_green", "poiseuille", "hydrostatic", "cavity"),
+    ),
+    "effects": Field("strlist", REQUIRED, "physical effects the run simulates", choices=tuple(EFFECTS)),
+    "resolution": Field("int", 40, "SPH particles per unit length (dx = 1/resolution)", minimum=4),
+}
+
+SIDES = ("left", "right", "bottom", "top")
+
+SIDE_SECTION = {
+    "kind": Field("str", "wall", "boundary type", choices=("wall", "periodic")),
+    "velocity": Field("vec2", [0.0, 0.0], "wall velocity (u, v)"),
+    "thermal": Field("str", "none", "wall thermal condition", choices=("fixed", "adiabatic", "none")),
+    "temperature": Field("float", None, "wall temperature theta (thermal = 'fixed')"),
+}
+
+DOMAIN_SECTION = {
+    "size": Field("vec2", [1.0, 1.0], "box size (Lx, Ly) in units of L"),
+}
+
+FLUID_SECTION = {
+    "Re": Field("float", None, "Reynolds number U_ref L / nu", minimum=0.0, exclusive_minimum=True),
+    "Pr": Field("float", None, "Prandtl number nu / kappa", minimum=0.0, exclusive_minimum=True),
+    "Pe": Field("float", None, "Peclet number U_ref L / kappa", minimum=0.0, exclusive_minimum=True),
+    "Ra": Field("float", None, "Rayleigh number g beta dT L^3 / (nu kappa)", minimum=0.0, exclusive_minimum=True),
+    "epsilon": Field(
+        "float", None, "(T_h - T_c)/(T_h + T_c); Gay-Lussac number Ga = 2 epsilon",
+        minimum=0.0, maximum=1.0, exclusive_minimum=True,
+    ),
+    "U_ref": Field("float", 1.0, "reference velocity", minimum=0.0, exclusive_minimum=True),
+    "rho0": Field("float", 1.0, "reference density", minimum=0.0, exclusive_minimum=True),
+    "properties": Field("str", "constant", "property law of mu(T), k(T)", choices=("constant", "sutherland", "coolprop")),
+    "T0": Field("float", 600.0, "reference temperature in K (property laws)", minimum=0.0, exclusive_minimum=True),
+    "p0": Field("float", 101325.0, "reference pressure in Pa (property laws)", minimum=0.0, exclusive_minimum=True),
+}
+
+BODY_FORCE_SECTION = {
+    "g": Field("vec2", [0.0, 0.0], "body force per unit mass (gx, gy); for Ra scenes its direction"),
+}
+
+INITIAL_SECTION = {
+    "kind": Field(
+        "str", "rest", "initial flow field",
+        choices=("rest", "taylor_green", "hydrostatic"),
+    ),
+    "temperature": Field("float", 0.0, "initial uniform temperature theta"),
+    "U": Field("float", 1.0, "velocity amplitude of the initial field", minimum=0.0),
+}
+
+RUN_SECTION = {
+    "t_end": Field("float", REQUIRED, "end time", minimum=0.0, exclusive_minimum=True),
+    "output_every": Field("float", 0.0, "snapshot cadence in time units (0: final snapshot only)", minimum=0.0),
+    "checkpoint_every": Field("float", 0.0, "checkpoint cadence in time units (0: none)", minimum=0.0),
+    "max_steps": Field("int", 10_000_000, "step limit; reaching it ends the run with status 'max_steps'", minimum=1),
+}
+
+NUMERICS_SECTION = {
+    "kernel": Field("str", "wendland_c2", "smoothing kernel", choices=("wendland_c2",)),
+    "h_over_dx": Field("float", 1.3, "smoothing length over particle spacing", minimum=0.5, maximum=3.0),
+    "c0_factor": Field("float", 10.0, "c0 = c0_factor * max(U_ref, sqrt(|g| Ly))", minimum=1.0),
+    "cfl": Field("float", 0.25, "acoustic time-step factor: dt <= cfl h / (c0 + |u|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "visc_safety": Field("float", 0.125, "viscous limit: dt <= visc_safety h^2 / nu", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "therm_safety": Field("float", 0.1, "thermal limit: dt <= therm_safety h^2 / kappa", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "force_safety": Field("float", 0.25, "body-force limit: dt <= force_safety sqrt(h / |a|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
+    "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
+    "background_pressure": Field("float", 0.0, "background pressure over rho0 c0^2", minimum=0.0, maximum=1.0),
+    "reorder_every": Field("int", 1, "steps between reordering particle arrays by cell", minimum=1),
+}
+
+REFERENCE_SECTION = {
+    "grid": Field("int", 64, "finite-volume cells per side", minimum=4),
+}
+
+SECTIONS: dict[str, dict[str, Field]] = {
+    "domain": DOMAIN_SECTION,
+    "fluid": FLUID_SECTION,
+    "body_force": BODY_FORCE_SECTION,
+    "initial": INITIAL_SECTION,
+    "run": RUN_SECTION,
+    "numerics": NUMERICS_SECTION,
+    "reference": REFERENCE_SECTION,
+}
