@@ -128,11 +128,25 @@ NUMERICS_SECTION = {
     "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
     "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
     "background_pressure": Field("float", 0.0, "background pressure over rho0 c0^2", minimum=0.0, maximum=1.0),
-    "reorder_every": Field("int", 1, "steps between reordering particle arrays by cell", minimum=1),
+    "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
 }
 
 REFERENCE_SECTION = {
+    # keys of the FiPy finite-volume reference (references/); documented in references/scene.py
     "grid": Field("int", 64, "finite-volume cells per side", minimum=4),
+    "stretch": Field("float", 0.0, "tanh wall-stretching factor of the FV grid (0: uniform)", minimum=0.0, maximum=4.0),
+    "convection": Field("str", "central", "FV convection scheme",
+                        choices=("central", "powerlaw", "exponential", "hybrid", "upwind")),
+    "max_sweeps": Field("int", 4000, "SIMPLE sweep limit; reaching it gives status 'not_converged'", minimum=1),
+    "tolerance": Field("float", 1e-6, "scaled-residual tolerance of the steady state", minimum=0.0, exclusive_minimum=True),
+    "dt": Field("float", 1e30, "pseudo-time step in L^2/kappa (1e30: none, relaxation only)", minimum=0.0, exclusive_minimum=True),
+    "relax_velocity": Field("float", 0.8, "momentum under-relaxation", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "relax_pressure": Field("float", 0.3, "pressure-correction under-relaxation", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "relax_temperature": Field("float", 1.0, "energy under-relaxation", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    "solver_transport": Field("str", "lu", "FiPy linear solver for momentum and energy",
+                              choices=("lu", "gmres", "bicgstab", "cgs")),
+    "solver_pressure": Field("str", "lu", "FiPy linear solver for the pressure correction",
+                             choices=("lu", "gmres", "bicgstab", "cgs", "pcg")),
 }
 
 SECTIONS: dict[str, dict[str, Field]] = {
