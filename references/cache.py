@@ -1,0 +1,65 @@
+"""Provenance-keyed cache of reference results.
+
+A result is stored as ``<cache dir>/<key>.json`` where ``key`` is the SHA-256
+of everything that decides the numbers:
+
+* the solver inputs (the ``CavityCase`` built from the scene, grid included),
+* ``numerics_hash()`` -- a hash of the source of the numerical modules of
+  this package (so editing the solver invalidates old results, while
+  editing the CLI or the study table does not),
+* the FiPy, SciPy and NumPy versions and the FiPy solver suite.
+
+The cache directory is ``$SPHV_CACHE`` when set, else ``.cache/reference/``
+under the repository root.  Each stored result also carries
+``scene_hash`` and ``code_version`` from ``sphv_common.provenance``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+from pathlib import Path
+
+from sphv_common.atomic import write_json_atomic
+
+from . import linsolvers
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+NUMERICS_MODULES = ("grid.py", "properties.py", "equations.py", "solver.py", "linsolvers.py", "metrics.py")
+
+
+def cache_dir() -> Path:
+    env = os.environ.get("SPHV_CACHE")
+    return Path(env) / "reference" if env else REPO_ROOT / ".cache" / "reference"
+
+
+def numerics_hash() -> str:
+    """SHA-256 (first 16 hex digits) of the numerical modules' source."""
+    h = hashlib.sha256()
+    here = Path(__file__).resolve().parent
+    for name in NUMERICS_MODULES:
+        h.update(name.encode())
+        h.update((here / name).read_bytes())
+    return h.hexdigest()[:16]
+
+
+def cache_key(case) -> str:
+    """Key of a solve: case, numerics source and library versions."""
+    payload = {"case": dataclasses.asdict(case), "numerics": numerics_hash(), "versions": linsolvers.versions()}
+    blob = json.dumps(payload, sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def lookup(case) -> dict | None:
+    """The cached result for ``case``, or None."""
+    path = cache_dir() / f"{cache_key(case)}.json"
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def store(case, result: dict) -> Path:
+    """Write ``result`` under the key of ``case`` (atomically)."""
+    return write_json_atomic(cache_dir() / f"{cache_key(case)}.json", result)

@@ -1,0 +1,79 @@
+"""Reading a scene for the FV reference: ``load`` (via sphv_common) and ``case_from_scene``.
+
+The ``[reference]`` keys (declared in ``sphv_common.schema.REFERENCE_SECTION``):
+
+==================  =========  ==============================================================
+key                 default    meaning
+==================  =========  ==============================================================
+grid                64         cells per side (N x N for the unit square)
+stretch             0.0        tanh wall clustering of the grid, ``references.grid`` (0: uniform)
+convection          central    FiPy convection term: central | powerlaw | exponential | hybrid | upwind
+max_sweeps          4000       SIMPLE sweep limit; reaching it -> status "not_converged: ..."
+tolerance           1e-6       every scaled residual (``references.solver.Residuals``) below it
+dt                  1e30       pseudo-time step (L^2/kappa); 1e30 leaves relaxation only
+relax_velocity      0.8        momentum under-relaxation
+relax_pressure      0.3        pressure-correction under-relaxation
+relax_temperature   1.0        energy under-relaxation
+solver_transport    lu         FiPy linear solver of momentum and energy (``references.linsolvers``)
+solver_pressure     lu         FiPy linear solver of the pressure correction
+==================  =========  ==============================================================
+
+The mode follows the scene's effects: ``buoyancy_boussinesq`` -> Boussinesq,
+``buoyancy_nonboussinesq`` -> low-Mach ideal gas.
+"""
+from __future__ import annotations
+
+from sphv_common.errors import SceneError
+from sphv_common.scene import load_scene
+
+from .solver import CavityCase, Wall
+
+__all__ = ["load", "case_from_scene", "SceneError"]
+
+
+def load(path, overrides=()) -> dict:
+    """The resolved scene dict (``sphv_common.scene.load_scene``); raises ``SceneError``."""
+    return load_scene(path, overrides)
+
+
+def case_from_scene(scene: dict) -> CavityCase:
+    """Map a resolved cavity scene onto the solver's ``CavityCase``; ``SceneError`` if it is not one."""
+    if scene.get("case") != "cavity":
+        raise SceneError("case", f"the FV reference solves case 'cavity' only, got {scene.get('case')!r}")
+    eff = set(scene["effects"])
+    if "buoyancy_boussinesq" in eff:
+        mode = "boussinesq"
+    elif "buoyancy_nonboussinesq" in eff:
+        mode = "lowmach"
+    else:
+        raise SceneError("effects", "the FV reference needs 'buoyancy_boussinesq' or 'buoyancy_nonboussinesq'")
+    dom, fluid, ref = scene["domain"], scene["fluid"], scene["reference"]
+    walls = {}
+    for side in ("left", "right", "bottom", "top"):
+        s = dom[side]
+        if s["kind"] != "wall":
+            raise SceneError(f"domain.{side}.kind", "the FV reference solves a closed cavity; accepted: 'wall'")
+        thermal = "adiabatic" if s["thermal"] in ("adiabatic", "none") else "fixed"
+        walls[side] = Wall(tuple(float(x) for x in s["velocity"]), thermal,
+                           float(s["temperature"] or 0.0))
+    g = [float(x) for x in scene["body_force"]["g"]]
+    norm = (g[0] ** 2 + g[1] ** 2) ** 0.5
+    if norm == 0.0:
+        raise SceneError("body_force.g", "buoyancy needs a non-zero gravity direction")
+    if mode == "boussinesq" and fluid["properties"] != "constant":
+        raise SceneError("fluid.properties", "the Boussinesq mode takes constant properties; accepted: 'constant'")
+    if mode == "lowmach" and not fluid.get("epsilon"):
+        raise SceneError("fluid.epsilon", "missing; the low-Mach mode needs a number in (0, 1)")
+    eps = float(fluid["epsilon"] or 0.0)
+    if mode == "lowmach" and eps >= 1.0:
+        raise SceneError("fluid.epsilon", f"must be < 1 so that T_c > 0, got {eps}")
+    return CavityCase(
+        mode=mode, Ra=float(fluid["Ra"]), Pr=float(fluid["Pr"] if fluid["Pr"] is not None else 0.71),
+        epsilon=eps, T0=float(fluid["T0"]), p0=float(fluid["p0"]), properties=fluid["properties"],
+        gravity=(g[0] / norm, g[1] / norm), size=tuple(float(x) for x in dom["size"]), walls=walls,
+        grid=int(ref["grid"]), stretch=float(ref["stretch"]), convection=ref["convection"],
+        max_sweeps=int(ref["max_sweeps"]), tolerance=float(ref["tolerance"]), dt=float(ref["dt"]),
+        relax_velocity=float(ref["relax_velocity"]), relax_pressure=float(ref["relax_pressure"]),
+        relax_temperature=float(ref["relax_temperature"]),
+        solver_transport=ref["solver_transport"], solver_pressure=ref["solver_pressure"],
+    )
