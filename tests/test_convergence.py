@@ -1,0 +1,55 @@
+"""verification.convergence: Celik et al. (2008) observed order, Richardson value and GCI."""
+import math
+
+import pytest
+
+from verification.convergence import gci, gci_from_grids, observed_order, representative_h
+
+
+@pytest.mark.parametrize("p", [1.0, 2.0, 2.7])
+@pytest.mark.parametrize("ratios", [(2.0, 2.0), (1.5, 4.0 / 3.0), (1.3, 1.7)])
+def test_manufactured_sequence_recovers_order_and_limit(p, ratios):
+    # f(h) = f0 + C h^p is exactly what the three-grid analysis assumes, so p and f0
+    # must come back to round-off (1e-9 relative), for equal and unequal ratios
+    f0, C, h1 = 3.25, 0.8, 0.01
+    r21, r32 = ratios
+    hs = [h1, h1 * r21, h1 * r21 * r32]
+    f = [f0 + C * h ** p for h in hs]
+    res = gci(*f, r21, r32)
+    assert res.p == pytest.approx(p, rel=1e-9)
+    assert res.phi_ext == pytest.approx(f0, rel=1e-9)
+    assert res.s == 1 and res.note == ""
+    # the extrapolated error equals the true relative error of the fine grid
+    assert res.e_ext == pytest.approx(abs(f[0] - f0) / f0, rel=1e-6)
+
+
+def test_negative_coefficient_and_unsorted_grids():
+    f0, C, p = -1.0, -2.0, 2.0
+    hs = [0.1, 0.05, 0.02]
+    f = [f0 + C * h ** p for h in hs]
+    res = gci_from_grids(f, hs)
+    assert res.p == pytest.approx(p, rel=1e-9)
+    assert res.phi_ext == pytest.approx(f0, rel=1e-9)
+
+
+def test_celik_2008_table_1_first_column():
+    # Celik et al. (2008), Table 1, phi = reattachment length: N = 18000, 8000, 4500 cells (2-D),
+    # phi = 6.063, 5.972, 5.863; published p = 1.53, phi_ext = 6.1685, e_a = 1.5 %,
+    # e_ext = 1.7 %, GCI_fine = 2.2 % (rounded as printed)
+    r21 = representative_h(8000) / representative_h(18000)
+    r32 = representative_h(4500) / representative_h(8000)
+    assert r21 == pytest.approx(1.5) and r32 == pytest.approx(1.333, abs=5e-4)
+    res = gci(6.063, 5.972, 5.863, r21, r32)
+    assert round(res.p, 2) == 1.53
+    assert res.phi_ext == pytest.approx(6.1685, abs=5e-5)
+    assert round(100 * res.e_a, 1) == 1.5
+    assert round(100 * res.e_ext, 1) == 1.7
+    assert round(100 * res.gci_fine, 1) == 2.2
+
+
+def test_oscillatory_and_degenerate_sequences_are_flagged():
+    assert "oscillatory" in gci(1.0, 1.1, 0.95, 2.0, 2.0).note
+    res = gci(1.0, 1.0, 1.2, 2.0, 2.0)
+    assert math.isnan(res.p) and "undefined" in res.note
+    with pytest.raises(ValueError):
+        observed_order(1.0, 1.1, 1.3, 1.0, 2.0)
