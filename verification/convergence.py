@@ -61,9 +61,10 @@ def observed_order(phi1: float, phi2: float, phi3: float, r21: float, r32: float
     ratio = e32 / e21
     s = 1 if ratio > 0 else -1
     lr = math.log(abs(ratio))
-    p = abs(lr) / math.log(r21)            # start from the equal-ratio answer
+    p = abs(lr) / math.log(r21)            # the equal-ratio answer
     if abs(r21 - r32) < 1e-14:
         return p, s, 0
+    p = max(p, 0.5)                        # start away from p = 0, where q(p) is singular for s = 1
     for it in range(1, max_iter + 1):
         q = math.log((r21 ** p - s) / (r32 ** p - s))
         p_new = abs(lr + q) / math.log(r21)
