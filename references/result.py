@@ -16,7 +16,7 @@ def solve(scene: dict, use_cache: bool = True, progress=None) -> dict:
     Keys: ``solver`` ("fipy"), ``scene`` (resolved), ``scene_hash``,
     ``code_version``, ``numerics_hash``, ``resolution`` (grid N), ``cells``,
     ``steps`` and ``sweeps`` (SIMPLE sweeps), ``t_end`` (pseudo-time reached,
-    sweeps*dt, or null without pseudo-time), ``wall_time_s`` (of the solve
+    sweeps*dt in L^2/kappa, or null without pseudo-time), ``wall_time_s`` (of the solve
     that produced it), ``status`` ("ok" or why it stopped), ``metrics``
     (``references.metrics`` plus ``residual_history``), ``versions``,
     ``case`` (the solver inputs), ``cached`` (True if read from the cache).
@@ -42,7 +42,7 @@ def solve(scene: dict, use_cache: bool = True, progress=None) -> dict:
         "cells": s.grid.cells,
         "steps": run["sweeps"],
         "sweeps": run["sweeps"],
-        "t_end": run["sweeps"] * case.dt if case.dt < 1e29 else None,
+        "t_end": run["sweeps"] * s.dt if s.dt < 1e29 else None,
         "wall_time_s": run["wall_time_s"],
         "status": run["status"],
         "metrics": m,

@@ -10,9 +10,11 @@ stretch             0.0        tanh wall clustering of the grid, ``references.gr
 convection          central    FiPy convection term: central | powerlaw | exponential | hybrid | upwind
 max_sweeps          4000       SIMPLE sweep limit; reaching it -> status "not_converged: ..."
 tolerance           1e-6       every scaled residual (``references.solver.Residuals``) below it
-dt                  1e30       pseudo-time step (L^2/kappa); 1e30 leaves relaxation only
-relax_velocity      0.8        momentum under-relaxation
-relax_pressure      0.3        pressure-correction under-relaxation
+pseudo_dt           2.0        pseudo-time step in buoyant time units L/U_b, U_b = sqrt(Ra Pr) kappa/L
+                               (>= 1e29: no transient term, relaxation only)
+algorithm           simplec    pressure-velocity coupling: simple | simplec
+relax_velocity      0.9        momentum under-relaxation
+relax_pressure      1.0        pressure-correction under-relaxation (SIMPLEC: 1)
 relax_temperature   1.0        energy under-relaxation
 solver_transport    lu         FiPy linear solver of momentum and energy (``references.linsolvers``)
 solver_pressure     lu         FiPy linear solver of the pressure correction
@@ -72,7 +74,8 @@ def case_from_scene(scene: dict) -> CavityCase:
         epsilon=eps, T0=float(fluid["T0"]), p0=float(fluid["p0"]), properties=fluid["properties"],
         gravity=(g[0] / norm, g[1] / norm), size=tuple(float(x) for x in dom["size"]), walls=walls,
         grid=int(ref["grid"]), stretch=float(ref["stretch"]), convection=ref["convection"],
-        max_sweeps=int(ref["max_sweeps"]), tolerance=float(ref["tolerance"]), dt=float(ref["dt"]),
+        max_sweeps=int(ref["max_sweeps"]), tolerance=float(ref["tolerance"]),
+        pseudo_dt=float(ref["pseudo_dt"]), algorithm=ref["algorithm"],
         relax_velocity=float(ref["relax_velocity"]), relax_pressure=float(ref["relax_pressure"]),
         relax_temperature=float(ref["relax_temperature"]),
         solver_transport=ref["solver_transport"], solver_pressure=ref["solver_pressure"],

@@ -63,12 +63,13 @@ class CavityCase:
     convection: str = "central"
     max_sweeps: int = 3000
     tolerance: float = 1e-6
-    relax_velocity: float = 0.8
-    relax_pressure: float = 0.3
+    relax_velocity: float = 0.9
+    relax_pressure: float = 1.0
     relax_temperature: float = 1.0
-    dt: float = 1e30
+    pseudo_dt: float = 2.0                      # in units of L/U_b, U_b = sqrt(Ra Pr) kappa/L
     solver_transport: str = "lu"
     solver_pressure: str = "lu"
+    algorithm: str = "simplec"                  # "simple" | "simplec"
     history_every: int = 10
 
 
@@ -115,6 +116,8 @@ class CavitySolver:
         self.g_hat = np.asarray(c.gravity, dtype=float)
         # buoyancy magnitude: Boussinesq  b = -Ra Pr theta g_hat ; low Mach  b = (rho - rho_r) Ra Pr/(2 eps) g_hat
         self.G = c.Ra * c.Pr / (2.0 * c.epsilon) if self.lowmach else c.Ra * c.Pr
+        # pseudo-time step: pseudo_dt buoyant time units L/U_b, U_b = sqrt(Ra Pr) (>= 1e29: none)
+        self.dt = c.pseudo_dt / np.sqrt(c.Ra * c.Pr) if c.pseudo_dt < 1e29 else 1e30
 
         self.u = CellVariable(mesh=mesh, name="u", value=0.0, hasOld=True)
         self.v = CellVariable(mesh=mesh, name="v", value=0.0, hasOld=True)
@@ -258,7 +261,7 @@ class CavitySolver:
     # ---- one SIMPLE sweep ----------------------------------------------------------------
     def sweep(self) -> Residuals:
         c, g = self.case, self.grid
-        dt = c.dt
+        dt = self.dt
         for var in (self.u, self.v, self.theta):
             var.updateOld()
         self._set_mass_flux()
@@ -281,6 +284,8 @@ class CavitySolver:
         Rv = np.asarray(self.eq_v.residualVector)
 
         a_relaxed = diag                                   # includes rho V/dt and a_P/alpha
+        if c.algorithm == "simplec":                       # a_P - sum a_nb (Van Doormaal & Raithby 1984)
+            a_relaxed = np.asarray(self.eq_u.matrix.matrix @ np.ones(g.cells))
         a_steady = diag * c.relax_velocity - self.rho_c * g.volumes / dt
         D_relaxed = g.volumes / a_relaxed
         D_steady = g.volumes / a_steady
