@@ -7,6 +7,7 @@
 * ``bicgstab``  -- ``LinearBicgstabSolver`` with an ILU preconditioner
 * ``pcg``       -- ``LinearPCGSolver`` (symmetric systems only: the pressure correction)
 * ``cgs``       -- ``LinearCGSSolver`` with an ILU preconditioner
+* ``gmres-jacobi``, ``bicgstab-jacobi`` -- the same Krylov solvers with a Jacobi preconditioner
 
 Which set-up is fastest for this problem is measured by
 ``python -m references.study --bench-solvers`` and recorded in the report;
@@ -19,7 +20,7 @@ from fipy.solvers.scipy import (LinearBicgstabSolver, LinearCGSSolver, LinearGMR
                                 LinearLUSolver, LinearPCGSolver)
 from fipy.solvers.scipy.preconditioners import ILUPreconditioner, JacobiPreconditioner
 
-NAMES = ("lu", "gmres", "bicgstab", "pcg", "cgs")
+NAMES = ("lu", "gmres", "bicgstab", "pcg", "cgs", "gmres-jacobi", "bicgstab-jacobi")
 
 
 def make(name: str, tolerance: float = 1e-8, iterations: int = 500):
@@ -34,6 +35,10 @@ def make(name: str, tolerance: float = 1e-8, iterations: int = 500):
     """
     if name == "lu":
         return LinearLUSolver(tolerance=1e-14, criterion="initial", iterations=2)
+    if name == "gmres-jacobi":
+        return LinearGMRESSolver(tolerance=tolerance, criterion="initial", iterations=iterations, precon=JacobiPreconditioner())
+    if name == "bicgstab-jacobi":
+        return LinearBicgstabSolver(tolerance=tolerance, criterion="initial", iterations=iterations, precon=JacobiPreconditioner())
     if name == "gmres":
         return LinearGMRESSolver(tolerance=tolerance, criterion="initial", iterations=iterations, precon=ILUPreconditioner())
     if name == "bicgstab":

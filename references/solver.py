@@ -230,20 +230,26 @@ class CavitySolver:
         return mag * self.g_hat[0], mag * self.g_hat[1]
 
     def viscous_extra(self):
-        r"""Explicit part of the viscous stress, :math:`\nabla\cdot[\mu(\nabla u^T - \tfrac23(\nabla\cdot u) I)]`."""
+        r"""Explicit part of the viscous stress, :math:`\nabla\cdot[\mu(\nabla u^T - \tfrac23(\nabla\cdot u) I)]`.
+
+        Written as :math:`\mu\,\partial_i(\nabla\cdot u) + \partial_j\mu\,\partial_i u_j
+        - \tfrac23\partial_i(\mu\nabla\cdot u)`, with the dilatation
+        :math:`\nabla\cdot u` taken from the Rhie--Chow face velocities (the
+        discrete divergence that continuity controls), so the term is O(eps)
+        as eps -> 0 rather than the O(h^2) noise of cell-velocity differences.
+        """
         g = self.grid
         wu, wv = self._walls_of(self.wall_u), self._walls_of(self.wall_v)
         ux, uy = g.cell_gradient(np.asarray(self.u), wu)
         vx, vy = g.cell_gradient(np.asarray(self.v), wv)
         mu = self.mu_c
-        div = ux + vy
-        a_x, _ = g.cell_gradient(mu * ux)
-        _, a_y = g.cell_gradient(mu * vx)
-        b_x, _ = g.cell_gradient(mu * uy)
-        _, b_y = g.cell_gradient(mu * vy)
-        dx_, dy_ = g.cell_gradient(mu * div)
+        div = self._divergence(self.un)
+        gdx, gdy = g.cell_gradient(div)
+        mux, muy = g.cell_gradient(mu)
+        mdx, mdy = g.cell_gradient(mu * div)
         pr = self.case.Pr
-        return pr * (a_x + a_y - 2.0 / 3.0 * dx_), pr * (b_x + b_y - 2.0 / 3.0 * dy_)
+        return (pr * (mu * gdx + mux * ux + muy * vx - 2.0 / 3.0 * mdx),
+                pr * (mu * gdy + mux * uy + muy * vy - 2.0 / 3.0 * mdy))
 
     def _divergence(self, face_flux):
         """Cell divergence sum_f F_f A_f / V of a face-normal flux (normals P -> N)."""
