@@ -1,0 +1,11 @@
+"""A compact 2-D weakly compressible SPH solver, assembled from a scene's effects.
+
+Numerics: :mod:`.kernel`, :mod:`.neighbours`, :mod:`.integrator`,
+:mod:`.timestep`, :mod:`.shifting`. Physics, one effect a module:
+:mod:`.effects`. Assembly: :mod:`.simulation` (arrays) and :mod:`.passes`
+(compiled loops). Running: :mod:`.runner`; output: :mod:`.output`.
+"""
+from .parameters import IMPLEMENTED_EFFECTS
+from .runner import RunOutcome, run
+
+__all__ = ["run", "RunOutcome", "IMPLEMENTED_EFFECTS"]

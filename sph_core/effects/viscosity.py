@@ -1,0 +1,19 @@
+"""Laminar viscosity: the inter-particle-averaged shear force.
+
+Morris et al. (1997) type viscous term in the particle-volume form of Hu &
+Adams (2006) and Adami et al. (2012, eq. 8):
+
+    dv_a/dt += (1/m_a) sum_b (V_a^2 + V_b^2) eta_ab (v_a - v_b) (dW/dr)_ab / r_ab,
+    eta_ab = 2 eta_a eta_b / (eta_a + eta_b),
+
+with the dynamic viscosity eta = rho0 nu (constant properties). The pair force
+is antisymmetric, so linear momentum is conserved.
+"""
+from numba import njit
+
+
+@njit(inline="always", cache=True)
+def viscous_pair(va2, vb2, eta_a, eta_b, dwr):
+    """Factor s with m_a dv_a/dt += s * (v_a - v_b)."""
+    eta_ab = 2.0 * eta_a * eta_b / (eta_a + eta_b)
+    return (va2 + vb2) * eta_ab * dwr

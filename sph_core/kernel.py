@@ -1,0 +1,43 @@
+"""Smoothing kernel: the 2-D Wendland C2 function (the "quintic" of Szewc et al. 2011).
+
+    W(r, h) = 7 / (4 pi h^2) (1 - q/2)^4 (2 q + 1),   q = r / h <= 2,
+
+support 2h (Wendland 1995; Dehnen & Aly 2012, table 1 with the support radius
+H = 2h). Its radial derivative is
+
+    dW/dr = -35 / (4 pi h^3) q (1 - q/2)^3,
+
+so ``dW/dr / r = -35 / (4 pi h^4) (1 - q/2)^3`` needs no division by r, which
+the pair terms use (``grad_a W_ab = r_ab (dW/dr)/r``). The smoothing length is
+``h = h_over_dx * dx`` (default 1.3, Szewc et al. 2011).
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+SUPPORT = 2.0
+"""Kernel support radius in units of h."""
+
+
+@njit(inline="always", cache=True)
+def w(r2, h):
+    """W(r, h) from the squared distance r2 (zero outside r = 2h)."""
+    q = math.sqrt(r2) / h
+    if q >= 2.0:
+        return 0.0
+    s = 1.0 - 0.5 * q
+    s2 = s * s
+    return 7.0 / (4.0 * math.pi * h * h) * s2 * s2 * (2.0 * q + 1.0)
+
+
+@njit(inline="always", cache=True)
+def dw_over_r(r2, h):
+    """(dW/dr) / r from the squared distance r2 (<= 0; zero outside r = 2h)."""
+    q = math.sqrt(r2) / h
+    if q >= 2.0:
+        return 0.0
+    s = 1.0 - 0.5 * q
+    h2 = h * h
+    return -35.0 / (4.0 * math.pi * h2 * h2) * s * s * s

@@ -1,0 +1,84 @@
+"""Solver parameters derived from a resolved scene, each defined once.
+
+Scene units: lengths in L (so the domain height is usually 1), velocities in
+U_ref, c_p = 1. From the scene's dimensionless groups:
+
+    dx = 1 / resolution,          h = h_over_dx * dx,
+    nu = U_ref L / Re,            kappa = nu / Pr  (or U_ref L / Pe),
+    eta = rho0 nu,                k = rho0 c_p kappa,
+    c0 = c0_factor * max(U_ref, sqrt(|g| Ly)),   p_b = background_pressure * rho0 c0^2.
+
+The sound speed keeps the Mach number near 1/c0_factor for both flow-driven
+and gravity-driven cases (Monaghan 1994; Morris et al. 1997 use c0 = 10 U).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sphv_common.errors import SceneError
+
+IMPLEMENTED_EFFECTS = frozenset({
+    "pressure", "viscosity", "conduction", "body_force",
+    "no_slip_walls", "fixed_temperature_walls", "adiabatic_walls",
+})
+"""Effects this SPH core can simulate; the rest of ``sphv_common.schema.EFFECTS`` come later."""
+
+
+@dataclass(frozen=True)
+class Parameters:
+    dx: float
+    h: float
+    c0: float
+    rho0: float
+    p_b: float
+    nu: float | None
+    kappa: float | None
+    eta: float | None
+    k: float | None
+    g: tuple[float, float]
+    delta: float | None
+
+    @property
+    def delta_hc0(self):
+        """delta h c0 of the density diffusion, or None without continuity density."""
+        return None if self.delta is None else self.delta * self.h * self.c0
+
+
+def check_effects(scene: dict) -> None:
+    """Raise SceneError naming the first effect this core does not simulate yet."""
+    missing = [e for e in scene["effects"] if e not in IMPLEMENTED_EFFECTS]
+    if missing:
+        raise SceneError("effects", f"effect {missing[0]!r} is not implemented in the SPH core yet "
+                                    f"(implemented: {', '.join(sorted(IMPLEMENTED_EFFECTS))})")
+    if "pressure" not in scene["effects"] and "viscosity" in scene["effects"]:
+        raise SceneError("effects", "effect 'viscosity' needs effect 'pressure' (a fluid that moves)")
+
+
+def derive(scene: dict) -> Parameters:
+    """The solver's parameters for a resolved scene."""
+    check_effects(scene)
+    fluid, num, eff = scene["fluid"], scene["numerics"], set(scene["effects"])
+    dx = 1.0 / scene["resolution"]
+    h = num["h_over_dx"] * dx
+    g = tuple(scene["body_force"]["g"]) if "body_force" in eff else (0.0, 0.0)
+    ly = scene["domain"]["size"][1]
+    c0 = num["c0_factor"] * max(fluid["U_ref"], math.sqrt(math.hypot(*g) * ly))
+    rho0 = fluid["rho0"]
+    nu = fluid["U_ref"] / fluid["Re"] if fluid["Re"] else None
+    kappa = None
+    if "conduction" in eff:
+        if fluid["Pe"] is not None:
+            kappa = fluid["U_ref"] / fluid["Pe"]
+        else:
+            kappa = nu / fluid["Pr"]
+    return Parameters(
+        dx=dx, h=h, c0=c0, rho0=rho0,
+        p_b=num["background_pressure"] * rho0 * c0 * c0,
+        nu=nu if "viscosity" in eff else None,
+        kappa=kappa,
+        eta=rho0 * nu if "viscosity" in eff else None,
+        k=rho0 * kappa if kappa is not None else None,
+        g=g,
+        delta=num["delta"] if ("pressure" in eff and num["density"] == "continuity") else None,
+    )

@@ -1,0 +1,279 @@
+"""The compiled particle passes: gather loops over particles, all pair terms of a pass fused.
+
+Three passes make one force evaluation:
+
+1. :func:`density_summation`: rho_a = m_a sum_b W_ab over fluid and wall particles;
+2. :func:`update_dummies`: the wall condition (:mod:`.effects.walls`) on every dummy;
+3. :func:`fluid_rates`: dv/dt, dT/dt and drho/dt of every fluid particle.
+
+Every loop is a ``prange`` over the particles being updated that gathers from
+neighbours and writes only its own slot (no scatter, no atomics). Arguments
+belonging to an effect the scene does not have are ``None``; Numba prunes the
+branch that uses them when it compiles the pass for that signature, so a
+disabled effect costs neither an array nor a per-pair branch. The neighbour
+loops visit the 3 x 3 cells around the particle's cell (cells >= 2h).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from .effects.conduction import conduction_pair
+from .effects.continuity import continuity_pair
+from .effects.pressure import eos, inverse_eos, pressure_pair
+from .effects.viscosity import viscous_pair
+from .effects.walls import ghost_value, wall_pressure
+from .kernel import dw_over_r, w
+from .neighbours import home_cell, neighbour_cell
+from .shifting import shift_weight
+
+
+@njit(parallel=True, cache=True)
+def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho):
+    """rho_a = m_a sum_b W_ab (own mass, kernel sum over fluid and dummies)."""
+    support2 = 4.0 * h * h
+    for a in prange(x.size):
+        ix, iy = home_cell(x[a], y[a], grid)
+        s = 0.0
+        for dj in range(-1, 2):
+            for di in range(-1, 2):
+                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                if c < 0:
+                    continue
+                for b in range(start[c], start[c + 1]):
+                    rx = x[a] - x[b] - sx
+                    ry = y[a] - y[b] - sy
+                    r2 = rx * rx + ry * ry
+                    if r2 < support2:
+                        s += w(r2, h)
+                if wx is not None:
+                    for d in range(wstart[c], wstart[c + 1]):
+                        rx = x[a] - wx[d] - sx
+                        ry = y[a] - wy[d] - sy
+                        r2 = rx * rx + ry * ry
+                        if r2 < support2:
+                            s += w(r2, h)
+        rho[a] = m[a] * s
+
+
+@njit(parallel=True, cache=True)
+def equation_of_state(rho, rho0, c0, p_b, p):
+    """p_a from rho_a (linear EOS)."""
+    for a in prange(rho.size):
+        p[a] = eos(rho[a], rho0, c0, p_b)
+
+
+@njit(parallel=True, cache=True)
+def update_dummies(grid, h, rho0, c0, p_b,
+                   x, y, rho, p, u, v, T, bx, by, start,
+                   wx, wy, wu_wall, wv_wall, wT_wall,
+                   wp, wrho, wu, wv, wT):
+    """The wall condition of Adami et al. (2012) on every dummy particle.
+
+    Pressure (and so density) only when the fluid has pressure (``p``), ghost
+    velocity only with no-slip walls (``wu``), ghost temperature only with
+    fixed-temperature walls (``wT_wall``).
+    """
+    support2 = 4.0 * h * h
+    for d in prange(wx.size):
+        ix, iy = home_cell(wx[d], wy[d], grid)
+        sw = 0.0
+        spw = 0.0
+        sbr = 0.0
+        suw = 0.0
+        svw = 0.0
+        stw = 0.0
+        for dj in range(-1, 2):
+            for di in range(-1, 2):
+                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                if c < 0:
+                    continue
+                for f in range(start[c], start[c + 1]):
+                    rx = wx[d] - x[f] - sx
+                    ry = wy[d] - y[f] - sy
+                    r2 = rx * rx + ry * ry
+                    if r2 >= support2:
+                        continue
+                    wdf = w(r2, h)
+                    sw += wdf
+                    if p is not None:
+                        spw += p[f] * wdf
+                        if bx is not None:
+                            sbr += rho[f] * (bx[f] * rx + by[f] * ry) * wdf
+                    if wu is not None:
+                        suw += u[f] * wdf
+                        svw += v[f] * wdf
+                    if wT_wall is not None:
+                        stw += T[f] * wdf
+        if p is not None:
+            pd = wall_pressure(spw, sbr, sw, p_b)
+            wp[d] = pd
+            wrho[d] = inverse_eos(pd, rho0, c0, p_b)
+        if wu is not None:
+            wu[d] = ghost_value(wu_wall[d], suw, sw)
+            wv[d] = ghost_value(wv_wall[d], svw, sw)
+        if wT_wall is not None:
+            wT[d] = ghost_value(wT_wall[d], stw, sw)
+
+
+@njit(inline="always", cache=True)
+def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+          b, m, rho, p, u, v, T, k, eta, delta_hc0, drho):
+    """All pair terms of (a, b), b indexing the neighbour arrays given.
+
+    Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt; drho_a/dt). ``p``, ``eta``,
+    ``T`` and ``drho`` are ``None`` for a disabled effect (pruned at compile time).
+    """
+    dwr = dw_over_r(r2, h)
+    va = m_a / rho_a
+    vb = m[b] / rho[b]
+    fx = 0.0
+    fy = 0.0
+    q = 0.0
+    dr = 0.0
+    if p is not None:
+        s = pressure_pair(va * va, vb * vb, rho_a, rho[b], p_a, p[b], dwr)
+        fx += s * rx
+        fy += s * ry
+    if eta is not None:
+        s = viscous_pair(va * va, vb * vb, eta, eta, dwr)
+        fx += s * (u_a - u[b])
+        fy += s * (v_a - v[b])
+    if T is not None:
+        q += conduction_pair(va, vb, k_a, k[b], t_a, T[b], r2, dwr, h)
+    if drho is not None:
+        dr += continuity_pair(rho_a, rho[b], vb, u_a - u[b], v_a - v[b], rx, ry, dwr, delta_hc0)
+    return fx, fy, q, dr
+
+
+@njit(inline="always", cache=True)
+def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx):
+    """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T pieces."""
+    dwr = dw_over_r(r2, h)
+    vb = m[b] / rho[b]
+    gx = vb * rx * dwr
+    gy = vb * ry * dwr
+    s = shift_weight(w(r2, h), inv_w_dx)
+    du = u[b] - u_a
+    dv = v[b] - v_a
+    dt_ = 0.0
+    if T is not None:
+        dt_ = T[b] - t_a
+    return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy
+
+
+@njit(parallel=True, cache=True)
+def fluid_rates(grid, h, eta, delta_hc0,
+                x, y, m, rho, p, u, v, T, k, bx, by, start,
+                wx, wy, wm, wrho, wp, wu, wv, wT, wk, wstart,
+                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT):
+    """Rates of every fluid particle from the effects whose arrays are present.
+
+    ``p`` present: pressure force (:mod:`.effects.pressure`); ``eta``: viscosity;
+    ``T``: conduction; ``drho``: continuity density; ``bx``: body force;
+    ``wx``: walls (dummy particles as neighbours, with the values the wall
+    condition gave them).
+    """
+    support2 = 4.0 * h * h
+    for a in prange(x.size):
+        ix, iy = home_cell(x[a], y[a], grid)
+        m_a = m[a]
+        rho_a = rho[a]
+        p_a = 0.0
+        u_a = 0.0
+        v_a = 0.0
+        t_a = 0.0
+        k_a = 0.0
+        if p is not None:
+            p_a = p[a]
+            u_a = u[a]
+            v_a = v[a]
+        if T is not None:
+            t_a = T[a]
+            k_a = k[a]
+        fx = 0.0
+        fy = 0.0
+        q = 0.0
+        dr = 0.0
+        c0x = 0.0
+        c0y = 0.0
+        g00 = 0.0
+        g01 = 0.0
+        g10 = 0.0
+        g11 = 0.0
+        g20 = 0.0
+        g21 = 0.0
+        for dj in range(-1, 2):
+            for di in range(-1, 2):
+                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                if c < 0:
+                    continue
+                for b in range(start[c], start[c + 1]):
+                    if b == a:
+                        continue
+                    rx = x[a] - x[b] - sx
+                    ry = y[a] - y[b] - sy
+                    r2 = rx * rx + ry * ry
+                    if r2 >= support2:
+                        continue
+                    gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+                                           b, m, rho, p, u, v, T, k, eta, delta_hc0, drho)
+                    fx += gx
+                    fy += gy
+                    q += gq
+                    dr += gr
+                    if gc is not None:
+                        s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
+                            h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx)
+                        c0x += s0
+                        c0y += s1
+                        g00 += s2
+                        g01 += s3
+                        g10 += s4
+                        g11 += s5
+                        g20 += s6
+                        g21 += s7
+                if wx is not None:
+                    for d in range(wstart[c], wstart[c + 1]):
+                        rx = x[a] - wx[d] - sx
+                        ry = y[a] - wy[d] - sy
+                        r2 = rx * rx + ry * ry
+                        if r2 >= support2:
+                            continue
+                        gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+                                               d, wm, wrho, wp, wu, wv, wT, wk, eta, delta_hc0, drho)
+                        fx += gx
+                        fy += gy
+                        q += gq
+                        dr += gr
+                        if gc is not None:
+                            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
+                                h, rx, ry, r2, u_a, v_a, t_a, d, wm, wrho, wu, wv, wT, inv_w_dx)
+                            c0x += s0
+                            c0y += s1
+                            g00 += s2
+                            g01 += s3
+                            g10 += s4
+                            g11 += s5
+                            g20 += s6
+                            g21 += s7
+        if p is not None:
+            if bx is not None:
+                fx += m_a * bx[a]
+                fy += m_a * by[a]
+            ax[a] = fx / m_a
+            ay[a] = fy / m_a
+        if T is not None:
+            dT[a] = q / m_a
+        if drho is not None:
+            drho[a] = dr
+        if gc is not None:
+            gc[a, 0] = c0x
+            gc[a, 1] = c0y
+            gu[a, 0] = g00
+            gu[a, 1] = g01
+            gv[a, 0] = g10
+            gv[a, 1] = g11
+            if gT is not None:
+                gT[a, 0] = g20
+                gT[a, 1] = g21

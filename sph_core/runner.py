@@ -1,0 +1,142 @@
+"""Run a scene to its end time: events (snapshots, checkpoints), monitors, resume, timing.
+
+Throughput (``particle_steps_per_s``) counts only the stepping loop; the
+set-up, first force evaluation and JIT compilation (or cache load) are timed
+apart as ``startup_s``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numba
+import numpy as np
+
+from sphv_common.provenance import code_version, scene_hash
+
+from .integrator import kick_drift_kick
+from .output import read_checkpoint, write_checkpoint, write_snapshot
+from .simulation import Simulation
+from .timestep import stable_dt
+
+MONITOR_EVERY = 50
+"""Steps between the NaN monitor's checks."""
+
+
+@dataclass
+class RunOutcome:
+    """What a run gives back: the result fields (result.json, less metrics) and the final particles."""
+
+    result: dict
+    fields: dict[str, np.ndarray]
+    sim: Simulation
+
+
+def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None:
+    f = sim.fluid
+    for name, arr in fields.items():
+        setattr(f, name, np.array(arr))
+    sim.t, sim.step_count = meta["t"], meta["steps"]
+    sim._sort_fluid()
+    sim.evaluate()
+
+
+def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
+        progress: bool = False, resume: bool = True) -> RunOutcome:
+    """Advance ``scene`` to ``run.t_end``; write snapshots and checkpoints to ``out_dir``."""
+    if threads:
+        numba.set_num_threads(threads)
+    shash = scene_hash(scene)
+    out = Path(out_dir) if out_dir is not None else None
+    runc = scene["run"]
+    t_end = runc["t_end"]
+
+    t0 = time.perf_counter()
+    sim = Simulation(scene)
+    startup = time.perf_counter() - t0
+
+    snapshots = 0
+    resumed_from = None
+    if out is not None and resume:
+        found = read_checkpoint(out)
+        if found is not None and found[1]["scene_hash"] == shash:
+            _restore(sim, *found)
+            snapshots = found[1]["snapshots"]
+            resumed_from = sim.t
+
+    def next_event(every, t):
+        return math.inf if every <= 0 else (math.floor(t / every + 1e-9) + 1) * every
+
+    next_out = next_event(runc["output_every"], sim.t)
+    next_ckpt = next_event(runc["checkpoint_every"], sim.t)
+    status = "ok"
+    bar = _progress(progress, t_end, sim.t)
+    steps0 = sim.step_count
+    t_loop = time.perf_counter()
+    while sim.t < t_end * (1 - 1e-12):
+        if sim.step_count >= runc["max_steps"]:
+            status = f"max_steps: stopped at step {sim.step_count} (run.max_steps), t = {sim.t:.6g}"
+            break
+        target = min(t_end, next_out, next_ckpt)
+        dt = stable_dt(sim)
+        if sim.t + dt >= target * (1 - 1e-12):
+            dt = target - sim.t
+        kick_drift_kick(sim, dt)
+        if sim.step_count % MONITOR_EVERY == 0 and not _finite(sim):
+            status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
+            break
+        if out is not None and sim.t >= next_out * (1 - 1e-12):
+            write_snapshot(out, snapshots, sim.t, sim.in_original_order())
+            snapshots += 1
+            next_out = next_event(runc["output_every"], sim.t)
+        if out is not None and sim.t >= next_ckpt * (1 - 1e-12):
+            write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
+            next_ckpt = next_event(runc["checkpoint_every"], sim.t)
+        if bar is not None:
+            bar[0].update(bar[1], completed=sim.t)
+    loop_s = time.perf_counter() - t_loop
+    if bar is not None:
+        bar[0].stop()
+    if status == "ok" and not _finite(sim):
+        status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
+    fields = sim.in_original_order()
+    if out is not None:
+        write_snapshot(out, snapshots, sim.t, fields)
+        write_checkpoint(out, fields, sim.t, sim.step_count, shash, snapshots + 1)
+    steps = sim.step_count - steps0
+    result = {
+        "solver": "sph",
+        "scene": scene,
+        "scene_hash": shash,
+        "code_version": code_version(),
+        "resolution": scene["resolution"],
+        "particles": int(sim.fluid.n),
+        "wall_particles": int(sim.walls.n) if sim.walls is not None else 0,
+        "steps": int(sim.step_count),
+        "t_end": float(sim.t),
+        "wall_time_s": loop_s,
+        "startup_s": startup,
+        "particle_steps_per_s": sim.fluid.n * steps / loop_s if loop_s > 0 and steps else 0.0,
+        "threads": numba.get_num_threads(),
+        "resumed_from_t": resumed_from,
+        "status": status,
+        "parameters": {k: v for k, v in vars(sim.params).items()},
+    }
+    return RunOutcome(result=result, fields=fields, sim=sim)
+
+
+def _finite(sim: Simulation) -> bool:
+    return all(np.isfinite(a).all() for a in sim.fluid.arrays().values() if a.dtype.kind == "f")
+
+
+def _progress(enabled: bool, t_end: float, t: float):
+    if not enabled:
+        return None
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+    bar = Progress(TextColumn("t"), BarColumn(), TextColumn("{task.completed:.4g}/{task.total:.4g}"),
+                   TimeRemainingColumn(), transient=True)
+    task = bar.add_task("run", total=t_end, completed=t)
+    bar.start()
+    return bar, task

@@ -1,0 +1,163 @@
+"""A simulation assembled from a scene: the arrays its effects need and one force evaluation.
+
+:class:`Simulation` holds the state and the neighbour grid; :meth:`evaluate`
+runs the compiled passes of :mod:`.passes` with ``None`` for every field of an
+effect the scene does not list, so Numba compiles (and caches) a pass
+specialised to exactly the scene's effects.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from sphv_common.errors import SceneError
+from sphv_common.schema import SIDES
+
+from . import passes
+from .effects.body_force import uniform_body_force
+from .geometry import build_layout
+from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
+from .kernel import SUPPORT, w
+from .neighbours import CellGrid, sort_by_cell
+from .parameters import derive
+from .shifting import apply_shift
+from .state import Fluid, Walls
+
+THERMAL_EFFECTS = frozenset({"conduction"})
+
+
+class Simulation:
+    """State, parameters and one force evaluation of a scene."""
+
+    def __init__(self, scene: dict):
+        self.scene = scene
+        self.params = P = derive(scene)
+        eff = set(scene["effects"])
+        self.moving = "pressure" in eff
+        self.thermal = "conduction" in eff
+        self.summation = scene["numerics"]["density"] == "summation"
+        self.t = 0.0
+        self.step_count = 0
+
+        lay = build_layout(scene, P.h)
+        self.layout = lay
+        self.grid = CellGrid.covering(lay.lo, lay.hi, SUPPORT * P.h, lay.periodic)
+        n = lay.x.size
+        fluid = Fluid(x=lay.x, y=lay.y, m=np.ones(n), rho=np.full(n, P.rho0), pid=np.arange(n))
+        if self.moving:
+            fluid.u, fluid.v = initial_velocity(scene, fluid.x, fluid.y)
+            fluid.p = np.zeros(n)
+            fluid.ax, fluid.ay = np.zeros(n), np.zeros(n)
+            if "body_force" in eff:
+                fluid.bx, fluid.by = uniform_body_force(n, P.g)
+            if not self.summation:
+                fluid.drho = np.zeros(n)
+            if scene["numerics"]["shifting"] == "fickian":
+                fluid.gc, fluid.gu, fluid.gv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+        if self.thermal:
+            fluid.T = initial_temperature(scene, n)
+            fluid.k = np.full(n, P.k)
+            fluid.dT = np.zeros(n)
+            if fluid.gc is not None:
+                fluid.gT = np.zeros((n, 2))
+        self.inv_w_dx = 1.0 / w(P.dx * P.dx, P.h)
+        self.fluid = fluid
+        self.walls = self._build_walls(lay, eff) if lay.wall_x.size else None
+        self._sort_walls()
+        self._sort_fluid()
+        self._initial_density(scene)
+        self.evaluate()
+
+    # -- set-up -----------------------------------------------------------
+    def _build_walls(self, lay, eff) -> Walls:
+        P, dom = self.params, self.scene["domain"]
+        nw = lay.wall_x.size
+        side = lay.wall_side
+        walls = Walls(x=lay.wall_x, y=lay.wall_y, m=np.full(nw, P.rho0 * P.dx * P.dx),
+                      rho=np.full(nw, P.rho0), side=side)
+        per_side = lambda key, fill=0.0: np.array(
+            [dom[s][key] if dom[s][key] is not None else fill for s in SIDES])[side]
+        if self.moving:
+            walls.p = np.full(nw, P.p_b)
+            walls.u_wall = np.array([dom[s]["velocity"][0] for s in SIDES])[side]
+            walls.v_wall = np.array([dom[s]["velocity"][1] for s in SIDES])[side]
+            walls.u, walls.v = walls.u_wall.copy(), walls.v_wall.copy()
+        if self.thermal:
+            for s in SIDES:
+                if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "none":
+                    raise SceneError(f"domain.{s}.thermal", "a scene with conduction needs 'fixed' or 'adiabatic' walls")
+            fixed = np.array([dom[s]["thermal"] == "fixed" for s in SIDES])[side]
+            walls.k = np.where(fixed, P.k, 0.0)
+            walls.T = per_side("temperature")
+            if "fixed_temperature_walls" in eff:
+                walls.T_wall = walls.T.copy()
+        return walls
+
+    def _sort_walls(self):
+        if self.walls is None:
+            self.wall_start = None
+            return
+        order, self.wall_start = sort_by_cell(self.walls.x, self.walls.y, self.grid)
+        self.walls.permute(order)
+
+    def _sort_fluid(self):
+        order, self.start = sort_by_cell(self.fluid.x, self.fluid.y, self.grid)
+        self.fluid.permute(order)
+
+    def _initial_density(self, scene):
+        """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""
+        f, P = self.fluid, self.params
+        kernel_sum = np.empty(f.n)
+        passes.density_summation(self.grid.params, P.h, f.x, f.y, np.ones(f.n), self.start,
+                                 *self._wall_positions(), kernel_sum)
+        p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g) if self.moving else np.zeros(f.n)
+        rho_target = P.rho0 + p0 / (P.c0 * P.c0)
+        f.m = masses_for_density(rho_target, kernel_sum)
+        f.rho = rho_target.copy()
+
+    def _wall_positions(self):
+        w = self.walls
+        return (None, None, None) if w is None else (w.x, w.y, self.wall_start)
+
+    # -- one force evaluation ------------------------------------------------
+    def evaluate(self) -> None:
+        """Neighbours, density, pressure, wall condition and rates at the current positions."""
+        f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
+        if self.moving:
+            self._sort_fluid()
+            if self.summation:
+                passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(), f.rho)
+            passes.equation_of_state(f.rho, P.rho0, P.c0, P.p_b, f.p)
+        if w is not None:
+            passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
+                                  f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
+                                  w.x, w.y, w.u_wall, w.v_wall, w.T_wall,
+                                  w.p, w.rho, w.u, w.v, w.T)
+            wargs = (w.x, w.y, w.m, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_start)
+        else:
+            wargs = (None,) * 10
+        passes.fluid_rates(grid, P.h, P.eta, P.delta_hc0,
+                           f.x, f.y, f.m, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by, self.start,
+                           *wargs, f.ax, f.ay, f.dT, f.drho,
+                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT)
+
+    def shift(self, dt: float) -> None:
+        """Particle shifting after a step (:mod:`.shifting`), when the scene asks for it."""
+        f, P = self.fluid, self.params
+        if f.gc is None:
+            return
+        apply_shift(4.0 * P.h * self.scene["fluid"]["U_ref"] * dt, P.h,
+                    f.x, f.y, f.u, f.v, f.T, f.gc, f.gu, f.gv, f.gT)
+        self.wrap_periodic()
+
+    def wrap_periodic(self) -> None:
+        """Map positions on periodic axes back into the box."""
+        lx, ly = self.layout.size
+        if self.layout.periodic[0]:
+            np.mod(self.fluid.x, lx, out=self.fluid.x)
+        if self.layout.periodic[1]:
+            np.mod(self.fluid.y, ly, out=self.fluid.y)
+
+    def in_original_order(self) -> dict[str, np.ndarray]:
+        """Every existing fluid field, reordered by particle id."""
+        order = np.argsort(self.fluid.pid, kind="stable")
+        return {k: v[order] for k, v in self.fluid.arrays().items()}

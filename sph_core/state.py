@@ -1,0 +1,75 @@
+"""Particle arrays. A field belonging to an effect the scene lacks is ``None`` (never allocated)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+
+@dataclass
+class Fluid:
+    """Fluid particles, kept in cell order (``pid`` is the original index)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    m: np.ndarray
+    rho: np.ndarray
+    pid: np.ndarray
+    u: np.ndarray | None = None      # moving fluid (effect "pressure")
+    v: np.ndarray | None = None
+    p: np.ndarray | None = None
+    ax: np.ndarray | None = None
+    ay: np.ndarray | None = None
+    bx: np.ndarray | None = None     # body acceleration (effect "body_force")
+    by: np.ndarray | None = None
+    T: np.ndarray | None = None      # temperature (effect "conduction")
+    k: np.ndarray | None = None
+    dT: np.ndarray | None = None
+    drho: np.ndarray | None = None   # continuity density
+    gc: np.ndarray | None = None     # shifting: concentration gradient (n, 2)
+    gu: np.ndarray | None = None     # shifting: grad u, grad v, grad T (n, 2)
+    gv: np.ndarray | None = None
+    gT: np.ndarray | None = None
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The fields that exist, by name."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+
+    def permute(self, order: np.ndarray) -> None:
+        """Reorder every existing field by ``order``."""
+        for name, arr in self.arrays().items():
+            setattr(self, name, arr[order])
+
+    @property
+    def n(self) -> int:
+        return self.x.size
+
+
+@dataclass
+class Walls:
+    """Dummy wall particles (fixed in place, sorted by cell once)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    m: np.ndarray
+    rho: np.ndarray
+    side: np.ndarray
+    p: np.ndarray | None = None        # extrapolated pressure (moving fluid)
+    u: np.ndarray | None = None        # ghost velocity (no-slip walls)
+    v: np.ndarray | None = None
+    u_wall: np.ndarray | None = None   # the wall's own velocity
+    v_wall: np.ndarray | None = None
+    T: np.ndarray | None = None        # ghost temperature (thermal scenes)
+    k: np.ndarray | None = None        # conductivity (0 on adiabatic walls)
+    T_wall: np.ndarray | None = None   # held temperature (fixed-temperature walls)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+
+    def permute(self, order: np.ndarray) -> None:
+        for name, arr in self.arrays().items():
+            setattr(self, name, arr[order])
+
+    @property
+    def n(self) -> int:
+        return self.x.size

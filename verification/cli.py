@@ -1,0 +1,118 @@
+"""The ``sphv`` command: run a scene, run the reference, benchmark, verify.
+
+Bad input (a scene key, a --set value, an unknown effect) prints one line
+naming the key and what is accepted, and exits with status 2.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from sphv_common.errors import SceneError
+
+from . import __doc__ as _pkg_doc
+
+
+def _add_run(sub):
+    p = sub.add_parser("run", help="run a scene with the SPH solver; writes DIR/result.json")
+    p.add_argument("scene", help="scene file (TOML)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scene value by dotted path, e.g. --set run.t_end=0.5 (repeatable)")
+    p.add_argument("--out", default=None, help="output folder (default runs/NAME-HASH)")
+    p.add_argument("--threads", type=int, default=None, help="Numba threads (default: all cores)")
+    p.add_argument("--fresh", action="store_true", help="ignore a checkpoint in the output folder")
+    p.set_defaults(func=_cmd_run)
+
+
+def _cmd_run(args) -> int:
+    from sphv_common.atomic import write_json_atomic
+    from sphv_common.provenance import scene_hash
+    from sphv_common.scene import load_scene
+
+    from sph_core import run
+    from sph_core.parameters import check_effects
+
+    from . import metrics
+
+    scene = load_scene(args.scene, args.overrides)
+    check_effects(scene)
+    if args.threads is not None and args.threads < 1:
+        raise SceneError("--threads", f"expected an integer >= 1, got {args.threads}")
+    out = Path(args.out) if args.out else Path("runs") / f"{scene['name']}-{scene_hash(scene)[:10]}"
+    outcome = run(scene, out_dir=out, threads=args.threads, progress=sys.stderr.isatty(),
+                  resume=not args.fresh)
+    result = outcome.result
+    result["metrics"] = metrics.compute(scene, outcome.fields, result)
+    write_json_atomic(out / "result.json", result)
+    _print_summary(result, out)
+    return 0 if result["status"] == "ok" else 1
+
+
+def _print_summary(result: dict, out: Path) -> None:
+    sc = result["scene"]
+    lines = [
+        f"scene      {sc['name']}  ({sc['case']}; effects: {', '.join(sc['effects'])})",
+        f"particles  {result['particles']} fluid + {result['wall_particles']} wall, resolution {result['resolution']}",
+        f"run        t = {result['t_end']:.6g} in {result['steps']} steps, status: {result['status']}",
+        f"time       {result['wall_time_s']:.3f} s stepping ({result['particle_steps_per_s']:.3g} particle-steps/s"
+        f" on {result['threads']} threads), start-up incl. JIT {result['startup_s']:.2f} s",
+    ]
+    for key, val in result.get("metrics", {}).items():
+        lines.append(f"  {key:<22} {val:.6g}" if isinstance(val, float) else f"  {key:<22} {val}")
+    lines.append(f"result     {out / 'result.json'}")
+    print("\n".join(lines))
+
+
+def _add_reference(sub):
+    try:
+        from references import cli as ref_cli
+    except ImportError:  # the reference layer is optional until it lands
+        return
+    p = sub.add_parser("reference", help="solve a cavity scene with the FiPy finite-volume reference")
+    ref_cli.add_arguments(p)
+    p.set_defaults(func=ref_cli.main)
+
+
+def _add_bench(sub):
+    p = sub.add_parser("bench", help="throughput of the SPH core (particle-steps/s, pairs/s, per-effect cost)")
+    p.add_argument("--sizes", default="10000,40000", help="particle counts (comma separated)")
+    p.add_argument("--threads", default="1,2", help="thread counts (comma separated)")
+    p.add_argument("--steps", type=int, default=60, help="timed steps per repeat")
+    p.add_argument("--repeats", type=int, default=3, help="repeats; the median is reported")
+    p.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    p.set_defaults(func=lambda a: __import__("verification.bench", fromlist=["main"]).main(a))
+
+
+def _add_verify(sub):
+    p = sub.add_parser("verify", help="run the verification suite, write reports/, exit 1 if a gate fails")
+    p.add_argument("--reports", default="reports", help="output folder for the report")
+    p.add_argument("--threads", type=int, default=None)
+    p.set_defaults(func=lambda a: __import__("verification.suite", fromlist=["main"]).main(a))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sphv", description=(_pkg_doc or "").strip())
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_run(sub)
+    _add_reference(sub)
+    _add_bench(sub)
+    _add_verify(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except SceneError as err:
+        print(f"sphv: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("sphv: interrupted (the last checkpoint is kept)", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
