@@ -6,6 +6,8 @@ spacing from the first fluid row. Each wall side gets ``n_layers`` rows of
 dummy particles on the continued lattice, ``n_layers = ceil(2h/dx)`` so that
 the wall is at least as thick as the kernel support (Adami et al. 2012). A
 corner dummy belongs to the side it lies deeper behind (the vertical side on a tie).
+Each dummy's mirror point (reflected across every wall line it lies behind)
+is where the wall condition samples the fluid.
 """
 from __future__ import annotations
 
@@ -27,6 +29,8 @@ class Layout:
     wall_x: np.ndarray
     wall_y: np.ndarray
     wall_side: np.ndarray  # index into SIDES
+    mirror_x: np.ndarray   # each dummy's mirror point across the wall(s) it lies behind
+    mirror_y: np.ndarray
     lo: tuple[float, float]  # corner of the box including wall layers
     hi: tuple[float, float]
     periodic: tuple[bool, bool]
@@ -70,6 +74,8 @@ def build_layout(scene: dict, h: float) -> Layout:
     return Layout(
         x=x[inside].copy(), y=y[inside].copy(),
         wall_x=wx.copy(), wall_y=wy.copy(), wall_side=side.astype(np.int64),
+        mirror_x=np.where(wx < 0, -wx, np.where(wx > lx, 2 * lx - wx, wx)),
+        mirror_y=np.where(wy < 0, -wy, np.where(wy > ly, 2 * ly - wy, wy)),
         lo=(ix0 * dx, iy0 * dx), hi=(ix1 * dx, iy1 * dx),
         periodic=(not wall["left"], not wall["bottom"]), size=(lx, ly),
     )

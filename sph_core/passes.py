@@ -18,23 +18,30 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .effects.conduction import conduction_pair
+from .effects.conduction import ETA2, conduction_pair
 from .effects.continuity import continuity_pair
 from .effects.pressure import eos, inverse_eos, pressure_pair
 from .effects.viscosity import viscous_pair
-from .effects.walls import ghost_value, wall_pressure
+from .effects.walls import ghost_value, mls_linear, wall_pressure
 from .kernel import dw_over_r, w
+from .laplacian import laplacian_factor
 from .neighbours import home_cell, neighbour_cell
 from .shifting import shift_weight
 
 
 @njit(parallel=True, cache=True)
-def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho):
-    """rho_a = m_a sum_b W_ab (own mass, kernel sum over fluid and dummies)."""
+def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c):
+    """Kernel sums: rho_a = m_a sum_b W_ab (own mass, over fluid and dummies), and
+    the Laplacian renormalisation factors of :mod:`.laplacian` (``lam_v`` for
+    viscosity, ``lam_c`` for conduction) where those arrays are given.
+    """
     support2 = 4.0 * h * h
+    eta2 = ETA2 * h * h
     for a in prange(x.size):
         ix, iy = home_cell(x[a], y[a], grid)
         s = 0.0
+        mv = 0.0
+        mc = 0.0
         for dj in range(-1, 2):
             for di in range(-1, 2):
                 c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
@@ -46,6 +53,10 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho):
                     r2 = rx * rx + ry * ry
                     if r2 < support2:
                         s += w(r2, h)
+                        if lam_v is not None:
+                            mv += r2 * dw_over_r(r2, h)
+                        if lam_c is not None:
+                            mc += r2 * r2 * dw_over_r(r2, h) / (r2 + eta2)
                 if wx is not None:
                     for d in range(wstart[c], wstart[c + 1]):
                         rx = x[a] - wx[d] - sx
@@ -53,7 +64,16 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho):
                         r2 = rx * rx + ry * ry
                         if r2 < support2:
                             s += w(r2, h)
-        rho[a] = m[a] * s
+                            if lam_v is not None:
+                                mv += r2 * dw_over_r(r2, h)
+                            if lam_c is not None:
+                                mc += r2 * r2 * dw_over_r(r2, h) / (r2 + eta2)
+        if rho is not None:
+            rho[a] = m[a] * s
+        if lam_v is not None:
+            lam_v[a] = laplacian_factor(s, mv)
+        if lam_c is not None:
+            lam_c[a] = laplacian_factor(s, mc)
 
 
 @njit(parallel=True, cache=True)
@@ -66,63 +86,103 @@ def equation_of_state(rho, rho0, c0, p_b, p):
 @njit(parallel=True, cache=True)
 def update_dummies(grid, h, rho0, c0, p_b,
                    x, y, rho, p, u, v, T, bx, by, start,
-                   wx, wy, wu_wall, wv_wall, wT_wall,
+                   wx, wy, wmx, wmy, wu_wall, wv_wall, wT_wall,
                    wp, wrho, wu, wv, wT):
-    """The wall condition of Adami et al. (2012) on every dummy particle.
+    """The wall condition (:mod:`.effects.walls`) on every dummy particle.
 
-    Pressure (and so density) only when the fluid has pressure (``p``), ghost
-    velocity only with no-slip walls (``wu``), ghost temperature only with
-    fixed-temperature walls (``wT_wall``).
+    Pressure (and so density) only when the fluid has pressure (``p``), from
+    the fluid around the dummy (Adami et al. 2012); ghost velocity (``wu``,
+    no-slip walls) and ghost temperature (``wT_wall``, fixed-temperature
+    walls) from the fluid around the dummy's mirror point (``wmx``, ``wmy``).
     """
     support2 = 4.0 * h * h
     for d in prange(wx.size):
-        ix, iy = home_cell(wx[d], wy[d], grid)
-        sw = 0.0
-        spw = 0.0
-        sbr = 0.0
-        suw = 0.0
-        svw = 0.0
-        stw = 0.0
-        for dj in range(-1, 2):
-            for di in range(-1, 2):
-                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
-                if c < 0:
-                    continue
-                for f in range(start[c], start[c + 1]):
-                    rx = wx[d] - x[f] - sx
-                    ry = wy[d] - y[f] - sy
-                    r2 = rx * rx + ry * ry
-                    if r2 >= support2:
+        if p is not None:
+            ix, iy = home_cell(wx[d], wy[d], grid)
+            sw = 0.0
+            spw = 0.0
+            sbr = 0.0
+            for dj in range(-1, 2):
+                for di in range(-1, 2):
+                    c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                    if c < 0:
                         continue
-                    wdf = w(r2, h)
-                    sw += wdf
-                    if p is not None:
+                    for f in range(start[c], start[c + 1]):
+                        rx = wx[d] - x[f] - sx
+                        ry = wy[d] - y[f] - sy
+                        r2 = rx * rx + ry * ry
+                        if r2 >= support2:
+                            continue
+                        wdf = w(r2, h)
+                        sw += wdf
                         spw += p[f] * wdf
                         if bx is not None:
                             sbr += rho[f] * (bx[f] * rx + by[f] * ry) * wdf
-                    if wu is not None:
-                        suw += u[f] * wdf
-                        svw += v[f] * wdf
-                    if wT_wall is not None:
-                        stw += T[f] * wdf
-        if p is not None:
             pd = wall_pressure(spw, sbr, sw, p_b)
             wp[d] = pd
             wrho[d] = inverse_eos(pd, rho0, c0, p_b)
-        if wu is not None:
-            wu[d] = ghost_value(wu_wall[d], suw, sw)
-            wv[d] = ghost_value(wv_wall[d], svw, sw)
-        if wT_wall is not None:
-            wT[d] = ghost_value(wT_wall[d], stw, sw)
+        if wu is not None or wT_wall is not None:
+            ix, iy = home_cell(wmx[d], wmy[d], grid)
+            m0 = 0.0
+            mx = 0.0
+            my = 0.0
+            mxx = 0.0
+            mxy = 0.0
+            myy = 0.0
+            fu0 = 0.0
+            fux = 0.0
+            fuy = 0.0
+            fv0 = 0.0
+            fvx = 0.0
+            fvy = 0.0
+            ft0 = 0.0
+            ftx = 0.0
+            fty = 0.0
+            for dj in range(-1, 2):
+                for di in range(-1, 2):
+                    c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                    if c < 0:
+                        continue
+                    for f in range(start[c], start[c + 1]):
+                        rx = x[f] + sx - wmx[d]
+                        ry = y[f] + sy - wmy[d]
+                        r2 = rx * rx + ry * ry
+                        if r2 >= support2:
+                            continue
+                        wdf = w(r2, h)
+                        m0 += wdf
+                        mx += wdf * rx
+                        my += wdf * ry
+                        mxx += wdf * rx * rx
+                        mxy += wdf * rx * ry
+                        myy += wdf * ry * ry
+                        if wu is not None:
+                            fu0 += wdf * u[f]
+                            fux += wdf * u[f] * rx
+                            fuy += wdf * u[f] * ry
+                            fv0 += wdf * v[f]
+                            fvx += wdf * v[f] * rx
+                            fvy += wdf * v[f] * ry
+                        if wT_wall is not None:
+                            ft0 += wdf * T[f]
+                            ftx += wdf * T[f] * rx
+                            fty += wdf * T[f] * ry
+            if wu is not None:
+                wu[d] = ghost_value(wu_wall[d], mls_linear(m0, mx, my, mxx, mxy, myy, fu0, fux, fuy, wu_wall[d]))
+                wv[d] = ghost_value(wv_wall[d], mls_linear(m0, mx, my, mxx, mxy, myy, fv0, fvx, fvy, wv_wall[d]))
+            if wT_wall is not None:
+                wT[d] = ghost_value(wT_wall[d], mls_linear(m0, mx, my, mxx, mxy, myy, ft0, ftx, fty, wT_wall[d]))
 
 
 @njit(inline="always", cache=True)
-def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
           b, m, rho, p, u, v, T, k, eta, delta_hc0, drho):
     """All pair terms of (a, b), b indexing the neighbour arrays given.
 
     Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt; drho_a/dt). ``p``, ``eta``,
     ``T`` and ``drho`` are ``None`` for a disabled effect (pruned at compile time).
+    ``lv``, ``lc``: the pair's Laplacian factors (:mod:`.laplacian`) for
+    viscosity and conduction.
     """
     dwr = dw_over_r(r2, h)
     va = m_a / rho_a
@@ -136,11 +196,11 @@ def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
         fx += s * rx
         fy += s * ry
     if eta is not None:
-        s = viscous_pair(va * va, vb * vb, eta, eta, dwr)
+        s = lv * viscous_pair(va * va, vb * vb, eta, eta, dwr)
         fx += s * (u_a - u[b])
         fy += s * (v_a - v[b])
     if T is not None:
-        q += conduction_pair(va, vb, k_a, k[b], t_a, T[b], r2, dwr, h)
+        q += lc * conduction_pair(va, vb, k_a, k[b], t_a, T[b], r2, dwr, h)
     if drho is not None:
         dr += continuity_pair(rho_a, rho[b], vb, u_a - u[b], v_a - v[b], rx, ry, dwr, delta_hc0)
     return fx, fy, q, dr
@@ -166,7 +226,7 @@ def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx):
 def fluid_rates(grid, h, eta, delta_hc0,
                 x, y, m, rho, p, u, v, T, k, bx, by, start,
                 wx, wy, wm, wrho, wp, wu, wv, wT, wk, wstart,
-                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT):
+                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, lam_v, lam_c):
     """Rates of every fluid particle from the effects whose arrays are present.
 
     ``p`` present: pressure force (:mod:`.effects.pressure`); ``eta``: viscosity;
@@ -191,6 +251,12 @@ def fluid_rates(grid, h, eta, delta_hc0,
         if T is not None:
             t_a = T[a]
             k_a = k[a]
+        lv_a = 1.0
+        lc_a = 1.0
+        if lam_v is not None:
+            lv_a = lam_v[a]
+        if lam_c is not None:
+            lc_a = lam_c[a]
         fx = 0.0
         fy = 0.0
         q = 0.0
@@ -216,7 +282,13 @@ def fluid_rates(grid, h, eta, delta_hc0,
                     r2 = rx * rx + ry * ry
                     if r2 >= support2:
                         continue
-                    gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+                    lv = lv_a
+                    lc = lc_a
+                    if lam_v is not None:
+                        lv = 0.5 * (lv_a + lam_v[b])
+                    if lam_c is not None:
+                        lc = 0.5 * (lc_a + lam_c[b])
+                    gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
                                            b, m, rho, p, u, v, T, k, eta, delta_hc0, drho)
                     fx += gx
                     fy += gy
@@ -240,7 +312,7 @@ def fluid_rates(grid, h, eta, delta_hc0,
                         r2 = rx * rx + ry * ry
                         if r2 >= support2:
                             continue
-                        gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a,
+                        gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a,
                                                d, wm, wrho, wp, wu, wv, wT, wk, eta, delta_hc0, drho)
                         fx += gx
                         fy += gy

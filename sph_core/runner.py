@@ -24,6 +24,11 @@ from .timestep import stable_dt
 MONITOR_EVERY = 50
 """Steps between the NaN monitor's checks."""
 
+SERIAL_BELOW = 4000
+"""Default thread count is 1 below this many fluid particles: there a parallel
+loop's start-up (tens of microseconds idle, milliseconds on a loaded machine)
+costs more than the loop."""
+
 
 @dataclass
 class RunOutcome:
@@ -46,8 +51,6 @@ def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None
 def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
         progress: bool = False, resume: bool = True) -> RunOutcome:
     """Advance ``scene`` to ``run.t_end``; write snapshots and checkpoints to ``out_dir``."""
-    if threads:
-        numba.set_num_threads(threads)
     shash = scene_hash(scene)
     out = Path(out_dir) if out_dir is not None else None
     runc = scene["run"]
@@ -56,6 +59,9 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     t0 = time.perf_counter()
     sim = Simulation(scene)
     startup = time.perf_counter() - t0
+    if threads is None:
+        threads = 1 if sim.fluid.n < SERIAL_BELOW else numba.config.NUMBA_NUM_THREADS
+    numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
 
     snapshots = 0
     resumed_from = None

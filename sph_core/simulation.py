@@ -60,6 +60,11 @@ class Simulation:
             if fluid.gc is not None:
                 fluid.gT = np.zeros((n, 2))
         self.inv_w_dx = 1.0 / w(P.dx * P.dx, P.h)
+        if scene["numerics"]["laplacian"] == "renormalised":
+            if P.eta is not None:
+                fluid.lam_v = np.ones(n)
+            if self.thermal:
+                fluid.lam_c = np.ones(n)
         self.fluid = fluid
         self.walls = self._build_walls(lay, eff) if lay.wall_x.size else None
         self._sort_walls()
@@ -74,6 +79,7 @@ class Simulation:
         side = lay.wall_side
         walls = Walls(x=lay.wall_x, y=lay.wall_y, m=np.full(nw, P.rho0 * P.dx * P.dx),
                       rho=np.full(nw, P.rho0), side=side)
+        walls.mx, walls.my = lay.mirror_x, lay.mirror_y
         per_side = lambda key, fill=0.0: np.array(
             [dom[s][key] if dom[s][key] is not None else fill for s in SIDES])[side]
         if self.moving:
@@ -108,7 +114,7 @@ class Simulation:
         f, P = self.fluid, self.params
         kernel_sum = np.empty(f.n)
         passes.density_summation(self.grid.params, P.h, f.x, f.y, np.ones(f.n), self.start,
-                                 *self._wall_positions(), kernel_sum)
+                                 *self._wall_positions(), kernel_sum, f.lam_v, f.lam_c)
         p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g) if self.moving else np.zeros(f.n)
         rho_target = P.rho0 + p0 / (P.c0 * P.c0)
         f.m = masses_for_density(rho_target, kernel_sum)
@@ -124,13 +130,14 @@ class Simulation:
         f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
         if self.moving:
             self._sort_fluid()
-            if self.summation:
-                passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(), f.rho)
+            if self.summation or f.lam_v is not None or f.lam_c is not None:
+                passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(),
+                                         f.rho if self.summation else None, f.lam_v, f.lam_c)
             passes.equation_of_state(f.rho, P.rho0, P.c0, P.p_b, f.p)
         if w is not None:
             passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
                                   f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
-                                  w.x, w.y, w.u_wall, w.v_wall, w.T_wall,
+                                  w.x, w.y, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
                                   w.p, w.rho, w.u, w.v, w.T)
             wargs = (w.x, w.y, w.m, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_start)
         else:
@@ -138,7 +145,7 @@ class Simulation:
         passes.fluid_rates(grid, P.h, P.eta, P.delta_hc0,
                            f.x, f.y, f.m, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by, self.start,
                            *wargs, f.ax, f.ay, f.dT, f.drho,
-                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT)
+                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.lam_v, f.lam_c)
 
     def shift(self, dt: float) -> None:
         """Particle shifting after a step (:mod:`.shifting`), when the scene asks for it."""

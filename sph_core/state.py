@@ -26,6 +26,8 @@ class Fluid:
     k: np.ndarray | None = None
     dT: np.ndarray | None = None
     drho: np.ndarray | None = None   # continuity density
+    lam_v: np.ndarray | None = None  # Laplacian factors (viscosity, conduction)
+    lam_c: np.ndarray | None = None
     gc: np.ndarray | None = None     # shifting: concentration gradient (n, 2)
     gu: np.ndarray | None = None     # shifting: grad u, grad v, grad T (n, 2)
     gv: np.ndarray | None = None
@@ -54,6 +56,8 @@ class Walls:
     m: np.ndarray
     rho: np.ndarray
     side: np.ndarray
+    mx: np.ndarray | None = None       # mirror point across the wall
+    my: np.ndarray | None = None
     p: np.ndarray | None = None        # extrapolated pressure (moving fluid)
     u: np.ndarray | None = None        # ghost velocity (no-slip walls)
     v: np.ndarray | None = None

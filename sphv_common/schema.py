@@ -128,6 +128,8 @@ NUMERICS_SECTION = {
     "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
     "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
     "background_pressure": Field("float", 0.0, "background pressure over rho0 c0^2", minimum=0.0, maximum=1.0),
+    "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian)",
+                       choices=("renormalised", "standard")),
     "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
 }
 
