@@ -87,8 +87,8 @@ def suite(name: str) -> list[Case]:
     if name == "quick":
         return quick
     if name == "full":
-        return quick + [boussinesq_case(1e5, (48, 80, 128)), boussinesq_case(1e6, (64, 96, 144)),
-                        lequere_case((64, 96, 144))]
+        return quick + [lequere_case((64, 96, 144)), boussinesq_case(1e5, (48, 80, 128)),
+                        boussinesq_case(1e6, (64, 96, 144))]
     raise SystemExit(f"unknown suite {name!r}; accepted: quick, full")
 
 
