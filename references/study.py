@@ -74,9 +74,10 @@ def lowmach_case(Ra: float, eps: float, props: str, grids, targets=None) -> Case
                 tuple(grids), targets or {})
 
 
-def lequere_case(grids) -> Case:
+def lequere_case(grids, stretch: float = 0.0) -> Case:
     lq = published.le_quere()
-    return Case("Le Quéré 2005 Ra=1e6 eps=0.6 Sutherland", "cavity_lequere.toml", [], tuple(grids),
+    label = "Le Quéré 2005 Ra=1e6 eps=0.6 Sutherland" + (f" stretched s={stretch:g}" if stretch else "")
+    return Case(label, "cavity_lequere.toml", [f"reference.stretch={stretch:g}"] if stretch else [], tuple(grids),
                 {"nu_hot": (published.value(lq, 1e6, "nu_avg"), 0.01, "Le Quéré 2005"),
                  "p_th_ratio": (published.value(lq, 1e6, "p_th_ratio"), 0.002, "Le Quéré 2005")})
 
@@ -88,7 +89,7 @@ def suite(name: str) -> list[Case]:
         return quick
     if name == "full":
         return quick + [lequere_case((64, 96, 144)), boussinesq_case(1e5, (48, 80, 128)),
-                        boussinesq_case(1e6, (64, 96, 144))]
+                        boussinesq_case(1e6, (64, 96, 144)), lequere_case((64, 96, 144), stretch=1.5)]
     raise SystemExit(f"unknown suite {name!r}; accepted: quick, full")
 
 
