@@ -44,8 +44,7 @@ def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None
     for name, arr in fields.items():
         setattr(f, name, np.array(arr))
     sim.t, sim.step_count = meta["t"], meta["steps"]
-    sim._sort_fluid()
-    sim.evaluate()
+    sim._sort_fluid()   # the rates were saved with the state: no re-evaluation, so resuming is exact
 
 
 def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
@@ -87,18 +86,20 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
             break
         target = min(t_end, next_out, next_ckpt)
         dt = stable_dt(sim)
-        if sim.t + dt >= target * (1 - 1e-12):
+        if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
             dt = target - sim.t
         kick_drift_kick(sim, dt)
         if sim.step_count % MONITOR_EVERY == 0 and not _finite(sim):
             status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
             break
-        if out is not None and sim.t >= next_out * (1 - 1e-12):
-            write_snapshot(out, snapshots, sim.t, sim.in_original_order())
-            snapshots += 1
+        if sim.t >= next_out * (1 - 1e-12):
+            if out is not None:
+                write_snapshot(out, snapshots, sim.t, sim.in_original_order())
+                snapshots += 1
             next_out = next_event(runc["output_every"], sim.t)
-        if out is not None and sim.t >= next_ckpt * (1 - 1e-12):
-            write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
+        if sim.t >= next_ckpt * (1 - 1e-12):
+            if out is not None:
+                write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
             next_ckpt = next_event(runc["checkpoint_every"], sim.t)
         if bar is not None:
             bar[0].update(bar[1], completed=sim.t)

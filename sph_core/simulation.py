@@ -40,7 +40,10 @@ class Simulation:
 
         lay = build_layout(scene, P.h)
         self.layout = lay
-        self.grid = CellGrid.covering(lay.lo, lay.hi, SUPPORT * P.h, lay.periodic)
+        try:
+            self.grid = CellGrid.covering(lay.lo, lay.hi, SUPPORT * P.h, lay.periodic)
+        except ValueError as err:
+            raise SceneError("resolution", str(err)) from None
         n = lay.x.size
         fluid = Fluid(x=lay.x, y=lay.y, m=np.ones(n), rho=np.full(n, P.rho0), pid=np.arange(n))
         if self.moving:

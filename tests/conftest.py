@@ -1,0 +1,31 @@
+"""Shared helpers for the tests: scene loading and running a scene in-process."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from sphv_common.scene import load_scene
+
+SCENES = Path(__file__).resolve().parent.parent / "verification" / "scenes"
+
+
+def scene(name: str, *overrides: str) -> dict:
+    """A shipped scene with ``--set`` style overrides."""
+    return load_scene(SCENES / f"{name}.toml", list(overrides))
+
+
+def run_case(name: str, *overrides: str, threads: int | None = None):
+    """Run a shipped scene and return (result with metrics, outcome)."""
+    from sph_core import run
+    from verification import metrics
+
+    sc = scene(name, *overrides)
+    outcome = run(sc, threads=threads)
+    outcome.result["metrics"] = metrics.compute(sc, outcome.fields, outcome.result)
+    return outcome.result, outcome
+
+
+@pytest.fixture
+def scenes_dir() -> Path:
+    return SCENES

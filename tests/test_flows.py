@@ -1,0 +1,32 @@
+"""Must show 2-4: Taylor-Green decay, Poiseuille centre-line velocity, hydrostatic rest."""
+import pytest
+
+from .conftest import run_case
+
+
+def test_poiseuille_centerline_within_one_percent():
+    result, _ = run_case("poiseuille")
+    m = result["metrics"]
+    print(f"poiseuille 40 across: centre-line rel. error {m['centerline_rel_error']:.4%}")
+    assert result["status"] == "ok"
+    assert m["transient_fraction"] < 1e-3      # t_end is long enough that steady = start-up solution
+    assert m["centerline_rel_error"] <= 0.01
+
+
+def test_hydrostatic_box_stays_at_rest():
+    result, _ = run_case("hydrostatic")
+    m = result["metrics"]
+    print(f"hydrostatic: max|u|/c0 = {m['max_speed_over_c0']:.3e}, escaped {m['particles_escaped']}")
+    assert result["status"] == "ok"
+    assert result["t_end"] * result["parameters"]["c0"] >= 50 * 1.0   # 50 acoustic crossings of L = 1
+    assert m["max_speed_over_c0"] <= 1e-3
+    assert m["particles_escaped"] == 0
+
+
+@pytest.mark.parametrize("resolution, goal", [(50, 0.02), (100, 0.01)])
+def test_taylor_green_decay(resolution, goal):
+    result, _ = run_case("taylor_green", f"resolution={resolution}")
+    m = result["metrics"]
+    print(f"taylor-green {resolution}: decay_rel_error {m['decay_rel_error']:.4%}, l1 {m['l1_velocity_error']:.4%}")
+    assert result["status"] == "ok"
+    assert m["decay_rel_error"] <= goal

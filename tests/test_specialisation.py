@@ -1,0 +1,69 @@
+"""A run carries exactly the scene's effects: no arrays and no compiled branch for the others."""
+import numpy as np
+from numba import types
+
+from sph_core import passes
+from sph_core.simulation import Simulation
+
+from .conftest import run_case, scene
+
+
+def test_isothermal_scene_has_no_temperature_field():
+    sim = Simulation(scene("taylor_green", "resolution=20"))
+    f = sim.fluid
+    assert f.T is None and f.k is None and f.dT is None and f.lam_c is None
+    assert f.u is not None and f.p is not None
+    assert sim.walls is None
+
+
+def test_conduction_only_scene_has_no_velocity_and_never_moves():
+    result, outcome = run_case("conduction", "resolution=16", "run.t_end=0.01")
+    f = outcome.sim.fluid
+    assert f.u is None and f.v is None and f.p is None and f.ax is None
+    start = Simulation(scene("conduction", "resolution=16"))
+    assert np.array_equal(outcome.fields["x"], start.in_original_order()["x"])
+    assert np.array_equal(outcome.fields["y"], start.in_original_order()["y"])
+    assert result["steps"] > 10
+
+
+def _signature_args(dispatcher, n_args):
+    return [sig for sig in dispatcher.signatures if len(sig) == n_args]
+
+
+def test_compiled_rates_pass_is_specialised_on_absent_effects():
+    """The rates pass compiled for a conduction scene has NoneType for every flow field."""
+    Simulation(scene("conduction", "resolution=12"))
+    Simulation(scene("taylor_green", "resolution=20"))
+    names = passes.fluid_rates.py_func.__code__.co_varnames[: passes.fluid_rates.py_func.__code__.co_argcount]
+    sigs = [dict(zip(names, sig)) for sig in passes.fluid_rates.signatures]
+    conduction = [s for s in sigs if s["T"] != types.none and s["p"] == types.none]
+    flow = [s for s in sigs if s["p"] != types.none and s["T"] == types.none and s["wx"] == types.none]
+    assert conduction, "no conduction-only specialisation compiled"
+    assert flow, "no isothermal periodic specialisation compiled"
+    for s in conduction:
+        for field in ("p", "u", "v", "eta", "ax", "ay", "drho", "bx"):
+            assert s[field] == types.none, field
+    for s in flow:
+        for field in ("T", "k", "dT", "wx", "wu", "wT", "bx"):
+            assert s[field] == types.none, field
+
+
+def test_disabled_effect_leaves_no_trace_in_machine_code():
+    """The LLVM code of the isothermal specialisation has no call into conduction's 4 k_a k_b term.
+
+    The conduction pair term is the only place the constant 0.01 (eta^2/h^2) is
+    used; it must be absent from the machine code compiled without conduction.
+    """
+    Simulation(scene("taylor_green", "resolution=20"))
+    Simulation(scene("conduction", "resolution=12"))
+    names = passes.fluid_rates.py_func.__code__.co_varnames[: passes.fluid_rates.py_func.__code__.co_argcount]
+    iso = cond = None
+    for sig in passes.fluid_rates.signatures:
+        d = dict(zip(names, sig))
+        if d["T"] == types.none and iso is None:
+            iso = sig
+        if d["T"] != types.none and cond is None:
+            cond = sig
+    marker = "1.000000e-02"
+    assert marker in passes.fluid_rates.inspect_llvm(cond)
+    assert marker not in passes.fluid_rates.inspect_llvm(iso)
