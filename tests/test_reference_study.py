@@ -44,7 +44,7 @@ def test_quick_lowmach_small_epsilon_matches_boussinesq():
 
 
 @pytest.mark.parametrize("label", ["Boussinesq Ra=100000", "Boussinesq Ra=1e+06",
-                                   "Le Quéré 2005 Ra=1e6 eps=0.6 Sutherland"])
+                                   "Le Quéré 2005 Ra=1e6 eps=0.6 Sutherland stretched s=1.5"])
 def test_full_suite_case(label):
     case = next(c for c in study.suite("full") if c.label == label)
     results, checks = _analysed(case)
