@@ -77,7 +77,7 @@ def lowmach_case(Ra: float, eps: float, props: str, grids, targets=None) -> Case
 def lequere_case(grids, stretch: float = 0.0) -> Case:
     lq = published.le_quere()
     label = "Le Quéré 2005 Ra=1e6 eps=0.6 Sutherland" + (f" stretched s={stretch:g}" if stretch else "")
-    return Case(label, "cavity_lequere.toml", [f"reference.stretch={stretch:g}"] if stretch else [], tuple(grids),
+    return Case(label, "cavity_lequere.toml", [f"reference.stretch={stretch:g}"], tuple(grids),
                 {"nu_hot": (published.value(lq, 1e6, "nu_avg"), 0.01, "Le Quéré 2005"),
                  "p_th_ratio": (published.value(lq, 1e6, "p_th_ratio"), 0.002, "Le Quéré 2005")})
 
