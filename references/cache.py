@@ -4,9 +4,10 @@ A result is stored as ``<cache dir>/<key>.json`` where ``key`` is the SHA-256
 of everything that decides the numbers:
 
 * the solver inputs (the ``CavityCase`` built from the scene, grid included),
-* ``numerics_hash()`` -- a hash of the source of the numerical modules of
-  this package (so editing the solver invalidates old results, while
-  editing the CLI or the study table does not),
+* ``numerics_hash()`` -- a hash of the code of the numerical modules of
+  this package, taken from their syntax trees without docstrings (so editing
+  the solver invalidates old results, while editing a docstring, a comment,
+  the CLI or the study table does not),
 * the FiPy, SciPy and NumPy versions and the FiPy solver suite.
 
 The cache directory is ``$SPHV_CACHE`` when set, else ``.cache/reference/``
@@ -15,6 +16,7 @@ under the repository root.  Each stored result also carries
 """
 from __future__ import annotations
 
+import ast
 import dataclasses
 import hashlib
 import json
@@ -34,13 +36,24 @@ def cache_dir() -> Path:
     return Path(env) / "reference" if env else REPO_ROOT / ".cache" / "reference"
 
 
+def _code_only(source: str) -> str:
+    """The module's syntax tree with every docstring removed, as text (comments never reach it)."""
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False)
+
+
 def numerics_hash() -> str:
-    """SHA-256 (first 16 hex digits) of the numerical modules' source."""
+    """SHA-256 (first 16 hex digits) of the numerical modules' code, docstrings and comments excluded."""
     h = hashlib.sha256()
     here = Path(__file__).resolve().parent
     for name in NUMERICS_MODULES:
         h.update(name.encode())
-        h.update((here / name).read_bytes())
+        h.update(_code_only((here / name).read_text()).encode())
     return h.hexdigest()[:16]
 
 

@@ -9,9 +9,11 @@ momentum and energy equations carry ``mu* = mu(T)/mu(T0)`` and
   ``mu = 1.68e-5 (T/273)^1.5 (273 + 110.5)/(T + 110.5)`` Pa s, and
   ``k = mu c_p / Pr`` with constant c_p and Pr, so k* = mu*.
 * ``coolprop``   -- real air from CoolProp (``PropsSI('V'|'L', 'T', T, 'P', p0, 'Air')``),
-  tabulated once on a temperature grid and interpolated linearly; the density
-  still follows the ideal-gas law of the low-Mach model and c_p is held at its
-  value at (T0, p0), so the model's Prandtl number is that of air at T0.
+  tabulated once on a temperature grid and interpolated linearly, as the
+  ratios mu(T)/mu(T0) and k(T)/k(T0); the density still follows the ideal-gas
+  law of the low-Mach model, c_p is constant, and the scene's Pr is the
+  Prandtl number at T0 (``coolprop_prandtl`` gives real air's, 0.70 at 600 K),
+  so the local Prandtl number Pr mu*/k* varies as that of real air.
 """
 from __future__ import annotations
 
