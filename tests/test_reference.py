@@ -162,3 +162,22 @@ def test_published_tables_carry_source_and_uncertainty():
         assert table["source"].notna().all() and table["uncertainty"].notna().all()
     assert published.value(published.le_quere(), 1e6, "nu_avg") == 8.6866
     assert published.value(published.de_vahl_davis(), 1e6, "v_max", "location") == 0.0379
+
+
+def test_wall_stretched_grid_converges_to_the_same_answer():
+    # tanh clustering (s = 1.5) is what the Le Quéré case uses; on 24^2 it gave Nu 0.27 % below
+    # de Vahl Davis at Ra = 1e3 (0.07 % on 48^2: second order), so the 0.5 % goal holds here too
+    r = solve(load(BOUS, ["fluid.Ra=1e3", "reference.grid=24", "reference.stretch=1.5"]), use_cache=False)
+    assert r["status"] == "ok"
+    assert r["metrics"]["nu_hot"] == pytest.approx(published.value(published.de_vahl_davis(), 1e3, "nu_avg"),
+                                                   rel=0.005)
+    assert abs(r["metrics"]["nu_hot"] - r["metrics"]["nu_cold"]) / r["metrics"]["nu_hot"] < 1e-5
+
+
+def test_cache_key_ignores_docstrings_but_not_code():
+    from references.cache import _code_only
+
+    a = 'def f(x):\n    """Old words."""\n    return 2 * x  # comment\n'
+    b = 'def f(x):\n    """New words, longer."""\n    return 2 * x\n'
+    c = 'def f(x):\n    """Old words."""\n    return 3 * x\n'
+    assert _code_only(a) == _code_only(b) != _code_only(c)
