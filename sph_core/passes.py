@@ -29,7 +29,7 @@ from .neighbours import home_cell, neighbour_cell
 from .shifting import shift_weight
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=True)
 def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c):
     """Kernel sums: rho_a = m_a sum_b W_ab (own mass, over fluid and dummies), and
     the Laplacian renormalisation factors of :mod:`.laplacian` (``lam_v`` for
@@ -76,14 +76,14 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c
             lam_c[a] = laplacian_factor(s, mc)
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=True)
 def equation_of_state(rho, rho0, c0, p_b, p):
     """p_a from rho_a (linear EOS)."""
     for a in prange(rho.size):
         p[a] = eos(rho[a], rho0, c0, p_b)
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=True)
 def update_dummies(grid, h, rho0, c0, p_b,
                    x, y, rho, p, u, v, T, bx, by, start,
                    wx, wy, wmx, wmy, wu_wall, wv_wall, wT_wall,
@@ -222,7 +222,7 @@ def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx):
     return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, fastmath=True)
 def fluid_rates(grid, h, eta, delta_hc0,
                 x, y, m, rho, p, u, v, T, k, bx, by, start,
                 wx, wy, wm, wrho, wp, wu, wv, wT, wk, wstart,

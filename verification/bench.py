@@ -58,7 +58,7 @@ def _time_steps(sim: Simulation, steps: int) -> float:
 
 def measure(resolution: int, threads: int, steps: int, repeats: int, extra=()) -> dict:
     numba.set_num_threads(threads)
-    scene = load_scene(SCENE, [f"resolution={resolution}", *extra])
+    scene = load_scene(SCENE, [*BASE_OVERRIDES, f"resolution={resolution}", *extra])
     t0 = time.perf_counter()
     sim = Simulation(scene)
     first = time.perf_counter() - t0
@@ -77,12 +77,19 @@ def _pysph_available() -> bool:
     return importlib.util.find_spec("pysph") is not None
 
 
+BASE_OVERRIDES: list[str] = []
+
+
 def main(args) -> int:
+    BASE_OVERRIDES[:] = args.overrides
     sizes = [int(s) for s in args.sizes.split(",")]
     threads = [int(t) for t in args.threads.split(",")]
     out = {"numba_threading_layer": None, "throughput": [], "per_effect": []}
-    print(f"sphv bench: Taylor-Green scene, {args.steps} steps x {args.repeats} repeats (median); "
-          f"JIT excluded; machine cores {numba.config.NUMBA_NUM_THREADS}")
+    probe = load_scene(SCENE, args.overrides)
+    print(f"sphv bench: Taylor-Green scene (h/dx = {probe['numerics']['h_over_dx']}, "
+          f"shifting {probe['numerics']['shifting']}{', --set ' + ' '.join(args.overrides) if args.overrides else ''}), "
+          f"{args.steps} steps x {args.repeats} repeats (median); JIT excluded; "
+          f"machine cores {numba.config.NUMBA_NUM_THREADS}")
     print(f"{'particles':>10} {'threads':>7} {'particle-steps/s':>17} {'pairs/s':>12} {'nbrs':>5} {'set-up+JIT s':>12}")
     for n in sizes:
         res = int(round(math.sqrt(n)))

@@ -81,6 +81,8 @@ def _add_bench(sub):
     p.add_argument("--steps", type=int, default=60, help="timed steps per repeat")
     p.add_argument("--repeats", type=int, default=3, help="repeats; the median is reported")
     p.add_argument("--json", default=None, help="also write the figures to this JSON file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the Taylor-Green scene, e.g. numerics.h_over_dx=1.3")
     p.set_defaults(func=lambda a: __import__("verification.bench", fromlist=["main"]).main(a))
 
 
