@@ -41,3 +41,15 @@ def dw_over_r(r2, h):
     s = 1.0 - 0.5 * q
     h2 = h * h
     return -35.0 / (4.0 * math.pi * h2 * h2) * s * s * s
+
+
+@njit(inline="always", cache=True)
+def w_and_dw_over_r(r2, h):
+    """(W, (dW/dr)/r) from one square root (zero outside r = 2h)."""
+    q = math.sqrt(r2) / h
+    if q >= 2.0:
+        return 0.0, 0.0
+    s = 1.0 - 0.5 * q
+    s3 = s * s * s
+    h2 = h * h
+    return 7.0 / (4.0 * math.pi * h2) * s3 * s * (2.0 * q + 1.0), -35.0 / (4.0 * math.pi * h2 * h2) * s3

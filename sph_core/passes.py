@@ -23,7 +23,7 @@ from .effects.continuity import continuity_pair
 from .effects.pressure import eos, inverse_eos, pressure_pair
 from .effects.viscosity import viscous_pair
 from .effects.walls import ghost_value, mls_linear, wall_pressure
-from .kernel import dw_over_r, w
+from .kernel import dw_over_r, w, w_and_dw_over_r
 from .laplacian import laplacian_factor
 from .neighbours import home_cell, neighbour_cell
 from .shifting import shift_weight
@@ -52,22 +52,24 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c
                     ry = y[a] - y[b] - sy
                     r2 = rx * rx + ry * ry
                     if r2 < support2:
-                        s += w(r2, h)
+                        wab, dwr = w_and_dw_over_r(r2, h)
+                        s += wab
                         if lam_v is not None:
-                            mv += r2 * dw_over_r(r2, h)
+                            mv += r2 * dwr
                         if lam_c is not None:
-                            mc += r2 * r2 * dw_over_r(r2, h) / (r2 + eta2)
+                            mc += r2 * r2 * dwr / (r2 + eta2)
                 if wx is not None:
                     for d in range(wstart[c], wstart[c + 1]):
                         rx = x[a] - wx[d] - sx
                         ry = y[a] - wy[d] - sy
                         r2 = rx * rx + ry * ry
                         if r2 < support2:
-                            s += w(r2, h)
+                            wab, dwr = w_and_dw_over_r(r2, h)
+                            s += wab
                             if lam_v is not None:
-                                mv += r2 * dw_over_r(r2, h)
+                                mv += r2 * dwr
                             if lam_c is not None:
-                                mc += r2 * r2 * dw_over_r(r2, h) / (r2 + eta2)
+                                mc += r2 * r2 * dwr / (r2 + eta2)
         if rho is not None:
             rho[a] = m[a] * s
         if lam_v is not None:

@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 from scipy import integrate
 
 from sph_core.kernel import dw_over_r, w
@@ -24,3 +25,11 @@ def test_derivative_matches_finite_difference():
     for r in np.linspace(0.05, 1.55, 9):
         fd = (w((r + 1e-6) ** 2, h) - w((r - 1e-6) ** 2, h)) / 2e-6
         assert abs(dw_over_r(r * r, h) * r - fd) < 1e-6 * max(1.0, abs(fd))
+
+
+def test_combined_evaluation_matches_the_separate_ones():
+    from sph_core.kernel import w_and_dw_over_r
+    h = 0.6
+    for r in np.linspace(0.0, 1.3, 14):
+        wv, dv = w_and_dw_over_r(r * r, h)
+        assert wv == pytest.approx(w(r * r, h), rel=1e-14, abs=0.0) and dv == pytest.approx(dw_over_r(r * r, h), rel=1e-14, abs=0.0)
