@@ -79,17 +79,18 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c
 
 
 @njit(parallel=True, cache=True, fastmath=True)
-def equation_of_state(rho, rho0, c0, p_b, p):
-    """p_a from rho_a (linear EOS)."""
+def equation_of_state(rho, m, rho0, c0, p_b, p, vol):
+    """p_a from rho_a (linear EOS), and the particle volume V_a = m_a / rho_a."""
     for a in prange(rho.size):
         p[a] = eos(rho[a], rho0, c0, p_b)
+        vol[a] = m[a] / rho[a]
 
 
 @njit(parallel=True, cache=True, fastmath=True)
 def update_dummies(grid, h, rho0, c0, p_b,
                    x, y, rho, p, u, v, T, bx, by, start,
-                   wx, wy, wmx, wmy, wu_wall, wv_wall, wT_wall,
-                   wp, wrho, wu, wv, wT):
+                   wx, wy, wm, wmx, wmy, wu_wall, wv_wall, wT_wall,
+                   wp, wrho, wvol, wu, wv, wT):
     """The wall condition (:mod:`.effects.walls`) on every dummy particle.
 
     Pressure (and so density) only when the fluid has pressure (``p``), from
@@ -123,6 +124,7 @@ def update_dummies(grid, h, rho0, c0, p_b,
             pd = wall_pressure(spw, sbr, sw, p_b)
             wp[d] = pd
             wrho[d] = inverse_eos(pd, rho0, c0, p_b)
+            wvol[d] = wm[d] / wrho[d]
         if wu is not None or wT_wall is not None:
             ix, iy = home_cell(wmx[d], wmy[d], grid)
             m0 = 0.0
@@ -177,8 +179,8 @@ def update_dummies(grid, h, rho0, c0, p_b,
 
 
 @njit(inline="always", cache=True)
-def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-          b, m, rho, p, u, v, T, k, eta, delta_hc0, drho):
+def _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+          b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho):
     """All pair terms of (a, b), b indexing the neighbour arrays given.
 
     Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt; drho_a/dt). ``p``, ``eta``,
@@ -187,8 +189,7 @@ def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
     viscosity and conduction.
     """
     dwr = dw_over_r(r2, h)
-    va = m_a / rho_a
-    vb = m[b] / rho[b]
+    vb = vol[b]
     fx = 0.0
     fy = 0.0
     q = 0.0
@@ -198,7 +199,7 @@ def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
         fx += s * rx
         fy += s * ry
     if eta is not None:
-        s = lv * viscous_pair(va * va, vb * vb, eta, eta, dwr)
+        s = lv * viscous_pair(va * va, vb * vb, eta, dwr)
         fx += s * (u_a - u[b])
         fy += s * (v_a - v[b])
     if T is not None:
@@ -209,10 +210,10 @@ def _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
 
 
 @njit(inline="always", cache=True)
-def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx):
+def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
     """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T pieces."""
     dwr = dw_over_r(r2, h)
-    vb = m[b] / rho[b]
+    vb = vol[b]
     gx = vb * rx * dwr
     gy = vb * ry * dwr
     s = shift_weight(w(r2, h), inv_w_dx)
@@ -226,8 +227,8 @@ def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx):
 
 @njit(parallel=True, cache=True, fastmath=True)
 def fluid_rates(grid, h, eta, delta_hc0,
-                x, y, m, rho, p, u, v, T, k, bx, by, start,
-                wx, wy, wm, wrho, wp, wu, wv, wT, wk, wstart,
+                x, y, m, vol, rho, p, u, v, T, k, bx, by, start,
+                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, wstart,
                 ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, lam_v, lam_c):
     """Rates of every fluid particle from the effects whose arrays are present.
 
@@ -240,6 +241,7 @@ def fluid_rates(grid, h, eta, delta_hc0,
     for a in prange(x.size):
         ix, iy = home_cell(x[a], y[a], grid)
         m_a = m[a]
+        va = vol[a]
         rho_a = rho[a]
         p_a = 0.0
         u_a = 0.0
@@ -290,15 +292,15 @@ def fluid_rates(grid, h, eta, delta_hc0,
                         lv = 0.5 * (lv_a + lam_v[b])
                     if lam_c is not None:
                         lc = 0.5 * (lc_a + lam_c[b])
-                    gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-                                           b, m, rho, p, u, v, T, k, eta, delta_hc0, drho)
+                    gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+                                           b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho)
                     fx += gx
                     fy += gy
                     q += gq
                     dr += gr
                     if gc is not None:
                         s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
-                            h, rx, ry, r2, u_a, v_a, t_a, b, m, rho, u, v, T, inv_w_dx)
+                            h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
                         c0x += s0
                         c0y += s1
                         g00 += s2
@@ -314,15 +316,15 @@ def fluid_rates(grid, h, eta, delta_hc0,
                         r2 = rx * rx + ry * ry
                         if r2 >= support2:
                             continue
-                        gx, gy, gq, gr = _pair(h, rx, ry, r2, m_a, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a,
-                                               d, wm, wrho, wp, wu, wv, wT, wk, eta, delta_hc0, drho)
+                        gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a,
+                                               d, wvol, wrho, wp, wu, wv, wT, wk, eta, delta_hc0, drho)
                         fx += gx
                         fy += gy
                         q += gq
                         dr += gr
                         if gc is not None:
                             s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
-                                h, rx, ry, r2, u_a, v_a, t_a, d, wm, wrho, wu, wv, wT, inv_w_dx)
+                                h, rx, ry, r2, u_a, v_a, t_a, d, wvol, wu, wv, wT, inv_w_dx)
                             c0x += s0
                             c0y += s1
                             g00 += s2

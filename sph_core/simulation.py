@@ -81,7 +81,7 @@ class Simulation:
         nw = lay.wall_x.size
         side = lay.wall_side
         walls = Walls(x=lay.wall_x, y=lay.wall_y, m=np.full(nw, P.rho0 * P.dx * P.dx),
-                      rho=np.full(nw, P.rho0), side=side)
+                      rho=np.full(nw, P.rho0), side=side, vol=np.full(nw, P.dx * P.dx))
         walls.mx, walls.my = lay.mirror_x, lay.mirror_y
         per_side = lambda key, fill=0.0: np.array(
             [dom[s][key] if dom[s][key] is not None else fill for s in SIDES])[side]
@@ -122,6 +122,7 @@ class Simulation:
         rho_target = P.rho0 + p0 / (P.c0 * P.c0)
         f.m = masses_for_density(rho_target, kernel_sum)
         f.rho = rho_target.copy()
+        f.vol = f.m / f.rho
 
     def _wall_positions(self):
         w = self.walls
@@ -136,17 +137,17 @@ class Simulation:
             if self.summation or f.lam_v is not None or f.lam_c is not None:
                 passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(),
                                          f.rho if self.summation else None, f.lam_v, f.lam_c)
-            passes.equation_of_state(f.rho, P.rho0, P.c0, P.p_b, f.p)
+            passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
         if w is not None:
             passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
                                   f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
-                                  w.x, w.y, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
-                                  w.p, w.rho, w.u, w.v, w.T)
-            wargs = (w.x, w.y, w.m, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_start)
+                                  w.x, w.y, w.m, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
+                                  w.p, w.rho, w.vol, w.u, w.v, w.T)
+            wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_start)
         else:
             wargs = (None,) * 10
         passes.fluid_rates(grid, P.h, P.eta, P.delta_hc0,
-                           f.x, f.y, f.m, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by, self.start,
+                           f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by, self.start,
                            *wargs, f.ax, f.ay, f.dT, f.drho,
                            self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.lam_v, f.lam_c)
 

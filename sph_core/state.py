@@ -15,6 +15,7 @@ class Fluid:
     m: np.ndarray
     rho: np.ndarray
     pid: np.ndarray
+    vol: np.ndarray | None = None    # V = m / rho
     u: np.ndarray | None = None      # moving fluid (effect "pressure")
     v: np.ndarray | None = None
     p: np.ndarray | None = None
@@ -56,6 +57,7 @@ class Walls:
     m: np.ndarray
     rho: np.ndarray
     side: np.ndarray
+    vol: np.ndarray | None = None      # V = m / rho
     mx: np.ndarray | None = None       # mirror point across the wall
     my: np.ndarray | None = None
     p: np.ndarray | None = None        # extrapolated pressure (moving fluid)

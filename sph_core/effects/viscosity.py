@@ -13,7 +13,12 @@ from numba import njit
 
 
 @njit(inline="always", cache=True)
-def viscous_pair(va2, vb2, eta_a, eta_b, dwr):
-    """Factor s with m_a dv_a/dt += s * (v_a - v_b)."""
-    eta_ab = 2.0 * eta_a * eta_b / (eta_a + eta_b)
+def harmonic_mean(eta_a, eta_b):
+    """eta_ab = 2 eta_a eta_b / (eta_a + eta_b) (for particle-wise viscosities)."""
+    return 2.0 * eta_a * eta_b / (eta_a + eta_b)
+
+
+@njit(inline="always", cache=True)
+def viscous_pair(va2, vb2, eta_ab, dwr):
+    """Factor s with m_a dv_a/dt += s * (v_a - v_b), for the pair viscosity eta_ab."""
     return (va2 + vb2) * eta_ab * dwr
