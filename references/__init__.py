@@ -16,7 +16,6 @@ Modules, one job each:
 * ``result``      -- assembling and writing ``result.json``
 * ``cache``       -- provenance-keyed result cache
 * ``published``   -- loader of the published benchmark tables
-* ``study``       -- the grid-convergence study (``python -m references.study``)
 * ``bench_solvers`` -- timing of the linear-solver set-ups (``python -m references.bench_solvers``)
 * ``cli``         -- ``sphv reference`` / ``python -m references``
 """

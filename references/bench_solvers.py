@@ -14,7 +14,7 @@ import time
 
 from .metrics import wall_nusselt
 from .scene import case_from_scene, load
-from .study import SCENES
+from sphv_common.scene import SCENE_DIR as SCENES
 from .solver import CavitySolver
 
 SETUPS = [("lu", "lu"), ("lu", "pcg"), ("bicgstab", "lu"), ("gmres", "lu"),

@@ -10,7 +10,7 @@
 * ``gmres-jacobi``, ``bicgstab-jacobi`` -- the same Krylov solvers with a Jacobi preconditioner
 
 Which set-up is fastest for this problem is measured by
-``python -m references.study --bench-solvers`` and recorded in the report;
+``python -m references.bench_solvers`` and recorded in the report;
 the default chosen in ``references.scene`` follows that measurement.
 """
 from __future__ import annotations

@@ -15,6 +15,9 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import SceneError
+
+SCENE_DIR = Path(__file__).resolve().parent.parent / "verification" / "scenes"
+"""The shipped scene files (read by both solvers)."""
 from .schema import (
     EFFECTS, REQUIRED, SECTIONS, SIDE_SECTION, SIDES, TOP_LEVEL, Field,
 )

@@ -7,7 +7,7 @@ import pytest
 
 from sphv_common.scene import load_scene
 
-SCENES = Path(__file__).resolve().parent.parent / "verification" / "scenes"
+from sphv_common.scene import SCENE_DIR as SCENES  # noqa: E402
 
 
 def scene(name: str, *overrides: str) -> dict:

@@ -14,7 +14,7 @@ from references.properties import PropertyLaw, sutherland_mu
 from references.result import solve
 from references.scene import case_from_scene, load
 from references.solver import thermodynamic_pressure
-from references.study import SCENES
+from sphv_common.scene import SCENE_DIR as SCENES
 from sphv_common.errors import SceneError
 
 BOUS = SCENES / "cavity_boussinesq.toml"

@@ -1,6 +1,6 @@
 """Grid convergence of the FV reference against the published benchmarks (the must-show list).
 
-These solve every case of ``references.study`` on three grids: minutes for the
+These solve every case of ``verification.reference_study`` on three grids: minutes for the
 quick suite, hours cold for the full one (results are cached under
 ``.cache/reference/``, so a second run only re-analyses).  They are marked
 ``slow`` and run only with ``SPHV_SLOW=1`` so that ``make test`` stays short:
@@ -13,7 +13,7 @@ import os
 
 import pytest
 
-from references import study
+from verification import reference_study as study
 
 pytestmark = [pytest.mark.slow,
               pytest.mark.skipif(os.environ.get("SPHV_SLOW") != "1", reason="slow: set SPHV_SLOW=1")]

@@ -21,16 +21,15 @@ import time
 import numba
 import numpy as np
 
-from sphv_common.scene import load_scene
+from sphv_common.scene import SCENE_DIR, load_scene
 
 from sph_core.integrator import kick_drift_kick
 from sph_core.kernel import SUPPORT
 from sph_core.simulation import Simulation
 from sph_core.timestep import stable_dt
 
-from pathlib import Path
 
-SCENE = Path(__file__).resolve().parent / "scenes" / "taylor_green.toml"
+SCENE = SCENE_DIR / "taylor_green.toml"
 
 VARIANTS = [
     ("pressure", ["effects=['pressure']", "numerics.shifting=none"]),

@@ -15,11 +15,10 @@ import numpy as np
 
 from sphv_common.atomic import write_atomic, write_json_atomic
 from sphv_common.provenance import code_version
-from sphv_common.scene import load_scene
+from sphv_common.scene import SCENE_DIR as SCENES, load_scene
 
 from . import metrics
 
-SCENES = Path(__file__).resolve().parent / "scenes"
 
 # (scene, overrides, metric, goal, where the goal comes from)
 GATES = [

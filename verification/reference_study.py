@@ -1,4 +1,4 @@
-"""Grid-convergence study of the FV reference: ``python -m references.study --suite quick|full``.
+"""Grid-convergence study of the FV reference: ``python -m verification.reference_study --suite quick|full``.
 
 For each reference case it solves the scene on three grids (cached, see
 ``references.cache``), prints grid, Nu_hot, Nu_cold, u_max, v_max, p_th/p0,
@@ -26,15 +26,15 @@ import argparse
 import sys
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
-from verification.convergence import gci_from_grids
+from references import published
+from references.result import solve
+from references.scene import load
+from sphv_common.scene import SCENE_DIR as SCENES
 
-from . import published
-from .result import solve
-from .scene import load
+from .convergence import gci_from_grids
 
-SCENES = Path(__file__).resolve().parent.parent / "verification" / "scenes"
+
 QUANTITIES = ("nu_hot", "u_max", "v_max", "p_th_ratio")
 
 
@@ -141,7 +141,7 @@ def analyse(case: Case, results: list[dict], log=print) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m references.study", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m verification.reference_study", description=__doc__.splitlines()[0])
     ap.add_argument("--suite", default="quick", choices=("quick", "full"))
     ap.add_argument("--no-cache", action="store_true", help="recompute every grid")
     ap.add_argument("--only", default=None, help="run only cases whose label contains this text")
