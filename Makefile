@@ -15,8 +15,11 @@ $(STAMP): pyproject.toml
 verify: $(STAMP)
 	$(VENV)/bin/sphv verify
 
+# pytest exits 5 when it collects no test: say so, and fail.
 test: $(STAMP)
-	$(PY) -m pytest -q
+	@$(PY) -m pytest -q; rc=$$?; \
+	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests (exit 5)" >&2; fi; \
+	exit $$rc
 
 bench: $(STAMP)
 	$(VENV)/bin/sphv bench
