@@ -6,8 +6,25 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 
+class _ParticleArrays:
+    """Named arrays of one particle set, any of which may be absent (None)."""
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The fields that exist, by name."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+
+    def permute(self, order: np.ndarray) -> None:
+        """Reorder every existing field by ``order``."""
+        for name, arr in self.arrays().items():
+            setattr(self, name, arr[order])
+
+    @property
+    def n(self) -> int:
+        return self.x.size
+
+
 @dataclass
-class Fluid:
+class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
 
     x: np.ndarray
@@ -34,22 +51,9 @@ class Fluid:
     gv: np.ndarray | None = None
     gT: np.ndarray | None = None
 
-    def arrays(self) -> dict[str, np.ndarray]:
-        """The fields that exist, by name."""
-        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
-
-    def permute(self, order: np.ndarray) -> None:
-        """Reorder every existing field by ``order``."""
-        for name, arr in self.arrays().items():
-            setattr(self, name, arr[order])
-
-    @property
-    def n(self) -> int:
-        return self.x.size
-
 
 @dataclass
-class Walls:
+class Walls(_ParticleArrays):
     """Dummy wall particles (fixed in place, sorted by cell once)."""
 
     x: np.ndarray
@@ -68,14 +72,3 @@ class Walls:
     T: np.ndarray | None = None        # ghost temperature (thermal scenes)
     k: np.ndarray | None = None        # conductivity (0 on adiabatic walls)
     T_wall: np.ndarray | None = None   # held temperature (fixed-temperature walls)
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
-
-    def permute(self, order: np.ndarray) -> None:
-        for name, arr in self.arrays().items():
-            setattr(self, name, arr[order])
-
-    @property
-    def n(self) -> int:
-        return self.x.size
