@@ -15,7 +15,6 @@ loops visit the 3 x 3 cells around the particle's cell (cells >= 2h).
 """
 from __future__ import annotations
 
-import numpy as np
 from numba import njit, prange
 
 from .effects.conduction import ETA2, conduction_pair

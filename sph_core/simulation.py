@@ -22,8 +22,6 @@ from .parameters import derive
 from .shifting import apply_shift
 from .state import Fluid, Walls
 
-THERMAL_EFFECTS = frozenset({"conduction"})
-
 
 class Simulation:
     """State, parameters and one force evaluation of a scene."""

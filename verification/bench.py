@@ -13,7 +13,6 @@ beside ours with matching settings and the ratio is printed.
 from __future__ import annotations
 
 import importlib.util
-import json
 import math
 import statistics
 import time

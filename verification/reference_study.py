@@ -114,7 +114,7 @@ def analyse(case: Case, results: list[dict], log=print) -> dict:
     for r in results:
         bal = r["metrics"]["nu_balance"]
         checks.setdefault("nu_balance", []).append(bal)
-    log(f"  hot/cold Nu balance per grid: " + ", ".join(f"{100 * b:.4f}%" for b in checks["nu_balance"])
+    log("  hot/cold Nu balance per grid: " + ", ".join(f"{100 * b:.4f}%" for b in checks["nu_balance"])
         + ("  (goal 0.5%: " + ("holds" if max(checks["nu_balance"]) < 0.005 and ok else "FAILS") + ")"))
     log(f"  {'quantity':>10} {'p':>7} {'Richardson':>12} {'GCI_fine':>9} {'reference':>10} {'error':>9} {'goal':>6}")
     for q in QUANTITIES:
