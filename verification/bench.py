@@ -7,13 +7,18 @@ cache-load time of the first force evaluation is reported apart), repeats
 interactions per second (pairs within 2h, counted once per step for one pass;
 each step runs the density and the rates pass over them). The per-effect cost
 is the median time per particle-step of scene variants that add one effect
-at a time. Where PySPH is importable, its own Taylor-Green example runs
-beside ours with matching settings and the ratio is printed.
+at a time. Where PySPH is importable (or ``--pysph-python`` names an
+interpreter that has it), its own Taylor-Green example runs beside ours with
+the same particle counts, thread counts and h/dx, and the ratio is printed.
 """
 from __future__ import annotations
 
 import importlib.util
 import math
+import os
+import re
+import subprocess
+import sys
 import statistics
 import time
 
@@ -71,8 +76,32 @@ def measure(resolution: int, threads: int, steps: int, repeats: int, extra=()) -
             "pair_interactions_per_s": pairs * steps / med, "setup_and_jit_s": first}
 
 
-def _pysph_available() -> bool:
-    return importlib.util.find_spec("pysph") is not None
+def _pysph_python(explicit: str | None) -> str | None:
+    """The interpreter that has PySPH: ``--pysph-python``, else this one if it imports pysph."""
+    if explicit:
+        return explicit
+    return sys.executable if importlib.util.find_spec("pysph") is not None else None
+
+
+def pysph_taylor_green(python: str, nx: int, threads: int, h_over_dx: float, t_end: float) -> dict:
+    """PySPH's own Taylor-Green example (``--scheme wcsph --kernel WendlandQuintic --openmp``).
+
+    Particle-steps per second from the example's own "Run took" time (its set-up
+    and compilation excluded, as for ours), with steps = ceil(t_end / dt) from
+    the dt it prints. Its Wendland quintic has support 2h like ours; h/dx is matched.
+    """
+    cmd = [python, "-m", "pysph.examples.taylor_green", "--scheme", "wcsph", "--kernel", "WendlandQuintic",
+           "--openmp", "--nx", str(nx), "--hdx", str(h_over_dx), "--tf", str(t_end), "--disable-output",
+           "-d", os.path.join(os.environ.get("TMPDIR", "/tmp"), f"sphv_pysph_tg_{nx}")]
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=3600).stdout
+    head = re.search(r"nfluid = (\d+), dt = ([0-9.eE+-]+)", out)
+    took = re.search(r"Run took: ([0-9.eE+-]+) secs", out)
+    if not (head and took):
+        raise RuntimeError("could not read PySPH's output: " + out[-300:])
+    n, dt, secs = int(head.group(1)), float(head.group(2)), float(took.group(1))
+    steps = math.ceil(t_end / dt - 1e-9)
+    return {"particles": n, "threads": threads, "steps": steps, "run_s": secs, "particle_steps_per_s": n * steps / secs}
 
 
 BASE_OVERRIDES: list[str] = []
@@ -112,11 +141,21 @@ def main(args) -> int:
         print(f"  {label:<14} {ns:8.1f}{delta}")
         out["per_effect"].append({"variant": label, "ns_per_particle_step": ns})
         prev = ns
-    if _pysph_available():
-        print("\npysph is installed, but the side-by-side run is not wired in this version.")
+    python = _pysph_python(args.pysph_python)
+    if python is None:
+        print("\nPySPH: not importable here (pass --pysph-python PATH to an interpreter that has it); "
+              "no side-by-side run.")
     else:
-        print("\nPySPH: not installed here; no side-by-side run "
-              "(issue #2 quotes 0.9e6 at 1e4 and 1.3e6 at 4e4 particle-steps/s whole-run for its example).")
+        h_over_dx = load_scene(SCENE, args.overrides)["numerics"]["h_over_dx"]
+        print(f"\nPySPH Taylor-Green example beside ours (wcsph, WendlandQuintic, --openmp, h/dx {h_over_dx}, "
+              f"t_end {args.pysph_t_end}; its own 'Run took' time):")
+        out["pysph"] = []
+        for m in out["throughput"]:
+            ref = pysph_taylor_green(python, m["resolution"], m["threads"], h_over_dx, args.pysph_t_end)
+            ref["ratio_sphv_over_pysph"] = m["particle_steps_per_s"] / ref["particle_steps_per_s"]
+            out["pysph"].append(ref)
+            print(f"  {m['particles']:>8} particles, {m['threads']} threads: PySPH {ref['particle_steps_per_s']:.3e}, "
+                  f"sphv {m['particle_steps_per_s']:.3e}, ratio {ref['ratio_sphv_over_pysph']:.2f}")
     if args.json:
         from sphv_common.atomic import write_json_atomic
         write_json_atomic(args.json, out)

@@ -83,6 +83,9 @@ def _add_bench(sub):
     p.add_argument("--json", default=None, help="also write the figures to this JSON file")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key of the Taylor-Green scene, e.g. numerics.h_over_dx=1.3")
+    p.add_argument("--pysph-python", default=None, metavar="PATH",
+                   help="a Python interpreter with PySPH installed, for the side-by-side run")
+    p.add_argument("--pysph-t-end", type=float, default=0.1, help="end time of the PySPH runs (default 0.1)")
     p.set_defaults(func=lambda a: __import__("verification.bench", fromlist=["main"]).main(a))
 
 
