@@ -28,6 +28,24 @@ from .neighbours import home_cell, neighbour_cell
 from .shifting import shift_weight
 
 
+@njit(inline="always", cache=True)
+def _kernel_sums(acc, lo, hi, sx, sy, xa, ya, h, support2, eta2, x, y, lam_v, lam_c):
+    """Add sum W, sum r^2 dW/dr / r and sum r^4 (dW/dr)/r/(r^2 + eta^2) over points lo..hi to ``acc``."""
+    s, mv, mc = acc
+    for b in range(lo, hi):
+        rx = xa - x[b] - sx
+        ry = ya - y[b] - sy
+        r2 = rx * rx + ry * ry
+        if r2 < support2:
+            wab, dwr = w_and_dw_over_r(r2, h)
+            s += wab
+            if lam_v is not None:
+                mv += r2 * dwr
+            if lam_c is not None:
+                mc += r2 * r2 * dwr / (r2 + eta2)
+    return s, mv, mc
+
+
 @njit(parallel=True, cache=True, fastmath=True)
 def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c):
     """Kernel sums: rho_a = m_a sum_b W_ab (own mass, over fluid and dummies), and
@@ -38,37 +56,18 @@ def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c
     eta2 = ETA2 * h * h
     for a in prange(x.size):
         ix, iy = home_cell(x[a], y[a], grid)
-        s = 0.0
-        mv = 0.0
-        mc = 0.0
+        acc = (0.0, 0.0, 0.0)
         for dj in range(-1, 2):
             for di in range(-1, 2):
                 c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
                 if c < 0:
                     continue
-                for b in range(start[c], start[c + 1]):
-                    rx = x[a] - x[b] - sx
-                    ry = y[a] - y[b] - sy
-                    r2 = rx * rx + ry * ry
-                    if r2 < support2:
-                        wab, dwr = w_and_dw_over_r(r2, h)
-                        s += wab
-                        if lam_v is not None:
-                            mv += r2 * dwr
-                        if lam_c is not None:
-                            mc += r2 * r2 * dwr / (r2 + eta2)
+                acc = _kernel_sums(acc, start[c], start[c + 1], sx, sy, x[a], y[a], h, support2, eta2,
+                                   x, y, lam_v, lam_c)
                 if wx is not None:
-                    for d in range(wstart[c], wstart[c + 1]):
-                        rx = x[a] - wx[d] - sx
-                        ry = y[a] - wy[d] - sy
-                        r2 = rx * rx + ry * ry
-                        if r2 < support2:
-                            wab, dwr = w_and_dw_over_r(r2, h)
-                            s += wab
-                            if lam_v is not None:
-                                mv += r2 * dwr
-                            if lam_c is not None:
-                                mc += r2 * r2 * dwr / (r2 + eta2)
+                    acc = _kernel_sums(acc, wstart[c], wstart[c + 1], sx, sy, x[a], y[a], h, support2, eta2,
+                                       wx, wy, lam_v, lam_c)
+        s, mv, mc = acc
         if rho is not None:
             rho[a] = m[a] * s
         if lam_v is not None:
@@ -224,6 +223,51 @@ def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
     return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy
 
 
+@njit(inline="always", cache=True)
+def _gather_rates(acc, lo, hi, skip, sx, sy, xa, ya, h, support2, own,
+                  x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho, gc, inv_w_dx):
+    """Add the pair terms of particle a with the points lo..hi (but ``skip``) of one
+    source set (fluid, or walls with ``lam_v = lam_c = None``) to the 12 sums in ``acc``.
+
+    ``own`` holds particle a's values (V, rho, p, u, v, T, k, lambda_v, lambda_c);
+    (at most 30 arguments: a longer call compiles to CALL_FUNCTION_EX, which Numba
+    cannot inline).
+    """
+    va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a = own
+    fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
+    for b in range(lo, hi):
+        if b == skip:
+            continue
+        rx = xa - x[b] - sx
+        ry = ya - y[b] - sy
+        r2 = rx * rx + ry * ry
+        if r2 >= support2:
+            continue
+        lv = lv_a
+        lc = lc_a
+        if lam_v is not None:
+            lv = 0.5 * (lv_a + lam_v[b])
+        if lam_c is not None:
+            lc = 0.5 * (lc_a + lam_c[b])
+        gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+                               b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho)
+        fx += gx
+        fy += gy
+        q += gq
+        dr += gr
+        if gc is not None:
+            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
+            c0x += s0
+            c0y += s1
+            g00 += s2
+            g01 += s3
+            g10 += s4
+            g11 += s5
+            g20 += s6
+            g21 += s7
+    return fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21
+
+
 @njit(parallel=True, cache=True, fastmath=True)
 def fluid_rates(grid, h, eta, delta_hc0,
                 x, y, m, vol, rho, p, u, v, T, k, bx, by, start,
@@ -234,7 +278,8 @@ def fluid_rates(grid, h, eta, delta_hc0,
     ``p`` present: pressure force (:mod:`.effects.pressure`); ``eta``: viscosity;
     ``T``: conduction; ``drho``: continuity density; ``bx``: body force;
     ``wx``: walls (dummy particles as neighbours, with the values the wall
-    condition gave them).
+    condition gave them); ``gc`` present: the particle-shifting gradients
+    (:mod:`.shifting`) of concentration, u, v and T.
     """
     support2 = 4.0 * h * h
     for a in prange(x.size):
@@ -260,78 +305,21 @@ def fluid_rates(grid, h, eta, delta_hc0,
             lv_a = lam_v[a]
         if lam_c is not None:
             lc_a = lam_c[a]
-        fx = 0.0
-        fy = 0.0
-        q = 0.0
-        dr = 0.0
-        c0x = 0.0
-        c0y = 0.0
-        g00 = 0.0
-        g01 = 0.0
-        g10 = 0.0
-        g11 = 0.0
-        g20 = 0.0
-        g21 = 0.0
+        own = (va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a)
+        acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         for dj in range(-1, 2):
             for di in range(-1, 2):
                 c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
                 if c < 0:
                     continue
-                for b in range(start[c], start[c + 1]):
-                    if b == a:
-                        continue
-                    rx = x[a] - x[b] - sx
-                    ry = y[a] - y[b] - sy
-                    r2 = rx * rx + ry * ry
-                    if r2 >= support2:
-                        continue
-                    lv = lv_a
-                    lc = lc_a
-                    if lam_v is not None:
-                        lv = 0.5 * (lv_a + lam_v[b])
-                    if lam_c is not None:
-                        lc = 0.5 * (lc_a + lam_c[b])
-                    gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-                                           b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho)
-                    fx += gx
-                    fy += gy
-                    q += gq
-                    dr += gr
-                    if gc is not None:
-                        s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
-                            h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
-                        c0x += s0
-                        c0y += s1
-                        g00 += s2
-                        g01 += s3
-                        g10 += s4
-                        g11 += s5
-                        g20 += s6
-                        g21 += s7
+                acc = _gather_rates(acc, start[c], start[c + 1], a, sx, sy, x[a], y[a], h, support2, own,
+                                    x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho,
+                                    gc, inv_w_dx)
                 if wx is not None:
-                    for d in range(wstart[c], wstart[c + 1]):
-                        rx = x[a] - wx[d] - sx
-                        ry = y[a] - wy[d] - sy
-                        r2 = rx * rx + ry * ry
-                        if r2 >= support2:
-                            continue
-                        gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a,
-                                               d, wvol, wrho, wp, wu, wv, wT, wk, eta, delta_hc0, drho)
-                        fx += gx
-                        fy += gy
-                        q += gq
-                        dr += gr
-                        if gc is not None:
-                            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(
-                                h, rx, ry, r2, u_a, v_a, t_a, d, wvol, wu, wv, wT, inv_w_dx)
-                            c0x += s0
-                            c0y += s1
-                            g00 += s2
-                            g01 += s3
-                            g10 += s4
-                            g11 += s5
-                            g20 += s6
-                            g21 += s7
+                    acc = _gather_rates(acc, wstart[c], wstart[c + 1], -1, sx, sy, x[a], y[a], h, support2, own,
+                                        wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, delta_hc0,
+                                        drho, gc, inv_w_dx)
+        fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
         if p is not None:
             if bx is not None:
                 fx += m_a * bx[a]
