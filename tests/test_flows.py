@@ -1,6 +1,4 @@
 """Must show 2-4: Taylor-Green decay, Poiseuille centre-line velocity, hydrostatic rest."""
-import pytest
-
 from .conftest import run_case
 
 
@@ -23,12 +21,13 @@ def test_hydrostatic_box_stays_at_rest():
     assert m["particles_escaped"] == 0
 
 
-@pytest.mark.xfail(reason="issue #2 goal not met: max|u| is dominated by particle noise; measured "
-                          "3.1 % at 50 per side (0.4 % without fastmath: the figure is not robust)",
-                   strict=False)
 def test_taylor_green_decay_at_50():
-    """Goal 2 % at 50 per side (issue #2). The 100-per-side goal (1 %) is a gate of
-    ``sphv verify`` (it takes minutes), where it currently fails at 4.5 %."""
+    """Goal 2 % at 50 per side (issue #2); measured 1.07 %.
+
+    The figure is fragile: max|u| is dominated by particle noise, and
+    round-off-level code changes have moved it between 0.4 % and 3.1 %. The
+    100-per-side goal (1 %) is a gate of ``sphv verify`` (it takes minutes),
+    where it fails at 4.1 %."""
     resolution, goal = 50, 0.02
     result, _ = run_case("taylor_green", f"resolution={resolution}")
     m = result["metrics"]
