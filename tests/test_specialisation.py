@@ -51,3 +51,19 @@ def test_compiled_rates_pass_is_specialised_on_absent_effects():
     for s in flow:
         for field in ("T", "k", "dT", "wx", "wu", "wT", "bx"):
             assert s[field] == types.none, field
+
+
+def test_result_does_not_depend_on_the_thread_count():
+    """Gather loops write only their own particle, each sum in a fixed order: 1 and 2 threads agree bit for bit."""
+    import numba
+
+    from sph_core import run
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        import pytest
+        pytest.skip("needs two cores")
+    sc = scene("poiseuille", "run.t_end=0.05")
+    one = run(sc, threads=1).fields
+    two = run(sc, threads=2).fields
+    for name in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(one[name], two[name]), name
