@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @dataclass(frozen=True)
@@ -138,3 +138,17 @@ def home_cell(x, y, grid):
     ix = min(max(int((x - x0) / cx), 0), nx - 1)
     iy = min(max(int((y - y0) / cy), 0), ny - 1)
     return ix, iy
+
+
+@njit(parallel=True, cache=True)
+def wrap_into_box(x, y, period_x, period_y):
+    """Map positions on periodic axes (period > 0) back into [0, period)."""
+    for i in prange(x.size):
+        if period_x > 0.0:
+            x[i] -= period_x * np.floor(x[i] / period_x)
+            if x[i] >= period_x:
+                x[i] -= period_x
+        if period_y > 0.0:
+            y[i] -= period_y * np.floor(y[i] / period_y)
+            if y[i] >= period_y:
+                y[i] -= period_y

@@ -17,7 +17,7 @@ from .effects.body_force import uniform_body_force
 from .geometry import build_layout
 from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
 from .kernel import SUPPORT, w
-from .neighbours import CellGrid, sort_by_cell
+from .neighbours import CellGrid, sort_by_cell, wrap_into_box
 from .parameters import derive
 from .shifting import apply_shift
 from .state import Fluid, Walls
@@ -106,9 +106,10 @@ class Simulation:
         order, self.wall_start = sort_by_cell(self.walls.x, self.walls.y, self.grid)
         self.walls.permute(order)
 
-    def _sort_fluid(self):
+    def _sort_fluid(self, derived: bool = True):
+        """Reorder the fluid by cell; ``derived=False`` skips the fields the next evaluation recomputes."""
         order, self.start = sort_by_cell(self.fluid.x, self.fluid.y, self.grid)
-        self.fluid.permute(order)
+        self.fluid.permute(order, derived)
 
     def _initial_density(self, scene):
         """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""
@@ -131,7 +132,7 @@ class Simulation:
         """Neighbours, density, pressure, wall condition and rates at the current positions."""
         f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
         if self.moving:
-            self._sort_fluid()
+            self._sort_fluid(derived=False)
             if self.summation or f.lam_v is not None or f.lam_c is not None:
                 passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(),
                                          f.rho if self.summation else None, f.lam_v, f.lam_c)
@@ -161,10 +162,9 @@ class Simulation:
     def wrap_periodic(self) -> None:
         """Map positions on periodic axes back into the box."""
         lx, ly = self.layout.size
-        if self.layout.periodic[0]:
-            np.mod(self.fluid.x, lx, out=self.fluid.x)
-        if self.layout.periodic[1]:
-            np.mod(self.fluid.y, ly, out=self.fluid.y)
+        px, py = self.layout.periodic
+        if px or py:
+            wrap_into_box(self.fluid.x, self.fluid.y, lx if px else 0.0, ly if py else 0.0)
 
     def in_original_order(self) -> dict[str, np.ndarray]:
         """Every existing fluid field, reordered by particle id."""

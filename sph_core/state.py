@@ -10,13 +10,17 @@ class _ParticleArrays:
     """Named arrays of one particle set, any of which may be absent (None)."""
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The fields that exist, by name."""
+        """The fields that exist, by name (dataclass fields only)."""
         return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
 
-    def permute(self, order: np.ndarray) -> None:
-        """Reorder every existing field by ``order``."""
+    DERIVED: tuple[str, ...] = ()
+    """Fields every force evaluation recomputes from the others before use."""
+
+    def permute(self, order: np.ndarray, derived: bool = True) -> None:
+        """Reorder every existing field by ``order`` (the derived ones too unless ``derived=False``)."""
         for name, arr in self.arrays().items():
-            setattr(self, name, arr[order])
+            if derived or name not in self.DERIVED:
+                setattr(self, name, arr[order])
 
     @property
     def n(self) -> int:
@@ -26,6 +30,8 @@ class _ParticleArrays:
 @dataclass
 class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
+
+    DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "gT")
 
     x: np.ndarray
     y: np.ndarray
