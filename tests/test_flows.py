@@ -34,3 +34,15 @@ def test_taylor_green_decay_at_50():
     print(f"taylor-green {resolution}: decay_rel_error {m['decay_rel_error']:.4%}, l1 {m['l1_velocity_error']:.4%}")
     assert result["status"] == "ok"
     assert m["decay_rel_error"] <= goal
+
+
+def test_poiseuille_with_continuity_density():
+    """The continuity-density option meets the same 1 % goal (measured 0.52 %).
+
+    Not under gravity: its Molteni-Colagrossi diffusion does not vanish in a
+    hydrostatic density gradient (see sph_core/effects/continuity.py); the
+    hydrostatic box reaches max|u|/c0 = 0.13 with it.
+    """
+    result, _ = run_case("poiseuille", "numerics.density=continuity")
+    assert result["status"] == "ok"
+    assert result["metrics"]["centerline_rel_error"] <= 0.01

@@ -6,16 +6,11 @@ Adams (2006) and Adami et al. (2012, eq. 8):
     dv_a/dt += (1/m_a) sum_b (V_a^2 + V_b^2) eta_ab (v_a - v_b) (dW/dr)_ab / r_ab,
     eta_ab = 2 eta_a eta_b / (eta_a + eta_b),
 
-with the dynamic viscosity eta = rho0 nu (constant properties). The pair force
-is antisymmetric, so linear momentum is conserved.
+with the dynamic viscosity eta = rho0 nu (constant properties, so eta_ab =
+eta; particle-wise viscosities enter through the harmonic mean). The pair
+force is antisymmetric, so linear momentum is conserved.
 """
 from numba import njit
-
-
-@njit(inline="always", cache=True)
-def harmonic_mean(eta_a, eta_b):
-    """eta_ab = 2 eta_a eta_b / (eta_a + eta_b) (for particle-wise viscosities)."""
-    return 2.0 * eta_a * eta_b / (eta_a + eta_b)
 
 
 @njit(inline="always", cache=True)
