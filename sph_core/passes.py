@@ -177,7 +177,7 @@ def update_dummies(grid, h, rho0, c0, p_b,
 
 
 @njit(inline="always", cache=True)
-def _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
           b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho):
     """All pair terms of (a, b), b indexing the neighbour arrays given.
 
@@ -186,7 +186,6 @@ def _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
     ``lv``, ``lc``: the pair's Laplacian factors (:mod:`.laplacian`) for
     viscosity and conduction.
     """
-    dwr = dw_over_r(r2, h)
     vb = vol[b]
     fx = 0.0
     fy = 0.0
@@ -208,9 +207,8 @@ def _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
 
 
 @njit(inline="always", cache=True)
-def _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
+def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
     """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T pieces."""
-    dwr = dw_over_r(r2, h)
     vb = vol[b]
     gx = vb * rx * dwr
     gy = vb * ry * dwr
@@ -249,14 +247,15 @@ def _gather_rates(acc, lo, hi, skip, sx, sy, xa, ya, h, support2, own,
             lv = 0.5 * (lv_a + lam_v[b])
         if lam_c is not None:
             lc = 0.5 * (lc_a + lam_c[b])
-        gx, gy, gq, gr = _pair(h, rx, ry, r2, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+        dwr = dw_over_r(r2, h)
+        gx, gy, gq, gr = _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
                                b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho)
         fx += gx
         fy += gy
         q += gq
         dr += gr
         if gc is not None:
-            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(h, rx, ry, r2, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
+            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
             c0x += s0
             c0y += s1
             g00 += s2

@@ -1,13 +1,8 @@
 """Shared helpers for the tests: scene loading and running a scene in-process."""
 from __future__ import annotations
 
-from pathlib import Path
-
-import pytest
-
+from sphv_common.scene import SCENE_DIR as SCENES
 from sphv_common.scene import load_scene
-
-from sphv_common.scene import SCENE_DIR as SCENES  # noqa: E402
 
 
 def scene(name: str, *overrides: str) -> dict:
@@ -25,7 +20,3 @@ def run_case(name: str, *overrides: str, threads: int | None = None):
     outcome.result["metrics"] = metrics.compute(sc, outcome.fields, outcome.result)
     return outcome.result, outcome
 
-
-@pytest.fixture
-def scenes_dir() -> Path:
-    return SCENES

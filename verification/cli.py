@@ -65,10 +65,8 @@ def _print_summary(result: dict, out: Path) -> None:
 
 
 def _add_reference(sub):
-    try:
-        from references import cli as ref_cli
-    except ImportError:  # the reference layer is optional until it lands
-        return
+    from references import cli as ref_cli
+
     p = sub.add_parser("reference", help="solve a cavity scene with the FiPy finite-volume reference")
     ref_cli.add_arguments(p)
     p.set_defaults(func=ref_cli.main)
