@@ -8,6 +8,14 @@ graphics", sec. 5), which makes each cell a contiguous slice
 ``cell_start[c]:cell_start[c+1]`` and keeps neighbours close in memory. On a
 periodic axis the cell index wraps and the neighbour's position is shifted by
 one box length (minimum image); this needs at least three cells on that axis.
+
+Each force evaluation first turns the cell lists into per-particle neighbour
+lists (:class:`NeighbourLists`, the "linked-cell + Verlet list" combination of
+Allen & Tildesley 2017, sec. 5.3, with zero skin): one scan of the 3 x 3 cells
+with a branch-free compaction of the points closer than 2h. The pair passes then
+visit only true neighbours (about a third of the scanned points), without a
+data-dependent branch, and recover a pair's periodic image by the minimum-image
+convention (:func:`minimum_image`).
 """
 from __future__ import annotations
 
@@ -138,6 +146,99 @@ def home_cell(x, y, grid):
     ix = min(max(int((x - x0) / cx), 0), nx - 1)
     iy = min(max(int((y - y0) / cy), 0), ny - 1)
     return ix, iy
+
+
+@njit(inline="always", cache=True)
+def minimum_image(r, period, inv_period):
+    """The separation r on an axis of length ``period`` mapped into [-period/2, period/2]
+    (``inv_period = 0`` on a bounded axis leaves r unchanged)."""
+    return r - period * np.rint(r * inv_period)
+
+
+def inverse_periods(grid: "CellGrid") -> tuple[float, float]:
+    """(1/period_x, 1/period_y), 0.0 on a bounded axis, for :func:`minimum_image`."""
+    return (1.0 / grid.period_x if grid.period_x > 0.0 else 0.0,
+            1.0 / grid.period_y if grid.period_y > 0.0 else 0.0)
+
+
+@njit(parallel=True, cache=True, fastmath=True)
+def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, nbr, cnt):
+    """Indices of the source points closer than sqrt(radius2) to every point of (x, y).
+
+    Both sets are sorted by cell (``start``, ``src_start``). Each row of cells is
+    one parallel task; for each cell the sources of its 3 x 3 block are copied,
+    periodic shift applied, into a contiguous buffer that all the cell's points
+    then scan, compacting the neighbours without a branch (the slot advances
+    only for a neighbour). Writes rows ``nbr[a]`` and ``cnt[a]`` of the cell's
+    own points only. ``self_set``: the sources are the points themselves, and a
+    point is not its own neighbour. A count above the row length means that row
+    overflowed (the caller grows the rows and rebuilds).
+    """
+    nx = grid[4]
+    ny = grid[5]
+    width = nbr.shape[1]
+    most = 0
+    for c in range(nx * ny):
+        most = max(most, src_start[c + 1] - src_start[c])
+    size = 9 * most
+    for iy in prange(ny):
+        bx = np.empty(size)
+        by = np.empty(size)
+        bi = np.empty(size, dtype=np.int32)
+        found = np.empty(size, dtype=np.int32)
+        for ix in range(nx):
+            home = iy * nx + ix
+            if start[home] == start[home + 1]:
+                continue
+            m = 0
+            for dj in range(-1, 2):
+                for di in range(-1, 2):
+                    c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
+                    if c < 0:
+                        continue
+                    for b in range(src_start[c], src_start[c + 1]):
+                        bx[m] = src_x[b] + sx
+                        by[m] = src_y[b] + sy
+                        bi[m] = b
+                        m += 1
+            for a in range(start[home], start[home + 1]):
+                xa = x[a]
+                ya = y[a]
+                me = a if self_set else -1
+                k = 0
+                for j in range(m):
+                    rx = xa - bx[j]
+                    ry = ya - by[j]
+                    found[k] = bi[j]
+                    k += (rx * rx + ry * ry < radius2) & (bi[j] != me)
+                cnt[a] = k
+                for j in range(min(k, width)):
+                    nbr[a, j] = found[j]
+
+
+class NeighbourLists:
+    """Per-particle lists of the source points within a radius, rebuilt from cell lists.
+
+    ``nbr[a, :cnt[a]]`` are the neighbours of point a, in cell-scan order (so
+    pair sums keep a fixed, thread-independent order). Rows start at
+    ``capacity`` entries and grow by half as much again whenever one overflows.
+    """
+
+    def __init__(self, n: int, capacity: int):
+        self.nbr = np.empty((n, max(int(capacity), 1)), dtype=np.int32)
+        self.cnt = np.zeros(n, dtype=np.int32)
+
+    def build(self, grid: "CellGrid", radius: float, x, y, start, src_x, src_y, src_start, self_set: bool) -> None:
+        """Rebuild the lists of the cell-sorted points (x, y) against the cell-sorted sources."""
+        if self.cnt.size != x.size:
+            self.__init__(x.size, self.nbr.shape[1])
+        while True:
+            _fill_lists(grid.params, radius * radius, x, y, start, src_x, src_y, src_start, self_set,
+                        self.nbr, self.cnt)
+            most = int(self.cnt.max()) if self.cnt.size else 0
+            if most <= self.nbr.shape[1]:
+                return
+            self.nbr = np.empty((x.size, most + most // 2), dtype=np.int32)
 
 
 @njit(parallel=True, cache=True)

@@ -11,7 +11,9 @@ neighbours and writes only its own slot (no scatter, no atomics). Arguments
 belonging to an effect the scene does not have are ``None``; Numba prunes the
 branch that uses them when it compiles the pass for that signature, so a
 disabled effect costs neither an array nor a per-pair branch. The neighbour
-loops visit the 3 x 3 cells around the particle's cell (cells >= 2h).
+loops of the density and rates passes visit a particle's neighbour list
+(:class:`.neighbours.NeighbourLists`, rebuilt after every sort); the wall
+condition scans the 3 x 3 cells around each dummy (cells >= 2h).
 """
 from __future__ import annotations
 
@@ -24,49 +26,44 @@ from .effects.viscosity import viscous_pair
 from .effects.walls import ghost_value, mls_linear, wall_pressure
 from .kernel import dw_over_r, w, w_and_dw_over_r
 from .laplacian import laplacian_factor
-from .neighbours import home_cell, neighbour_cell
+from .neighbours import home_cell, minimum_image, neighbour_cell
 from .shifting import shift_weight
 
 
 @njit(inline="always", cache=True)
-def _kernel_sums(acc, lo, hi, sx, sy, xa, ya, h, support2, eta2, x, y, lam_v, lam_c):
-    """Add sum W, sum r^2 dW/dr / r and sum r^4 (dW/dr)/r/(r^2 + eta^2) over points lo..hi to ``acc``."""
+def _kernel_sums(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, eta2, x, y, lam_v, lam_c):
+    """Add sum W, sum r^2 dW/dr / r and sum r^4 (dW/dr)/r/(r^2 + eta^2) over the listed neighbours of a."""
     s, mv, mc = acc
-    for b in range(lo, hi):
-        rx = xa - x[b] - sx
-        ry = ya - y[b] - sy
+    px = grid[6]
+    py = grid[7]
+    for k in range(cnt[a]):
+        b = nbr[a, k]
+        rx = minimum_image(xa - x[b], px, ipx)
+        ry = minimum_image(ya - y[b], py, ipy)
         r2 = rx * rx + ry * ry
-        if r2 < support2:
-            wab, dwr = w_and_dw_over_r(r2, h)
-            s += wab
-            if lam_v is not None:
-                mv += r2 * dwr
-            if lam_c is not None:
-                mc += r2 * r2 * dwr / (r2 + eta2)
+        wab, dwr = w_and_dw_over_r(r2, h)
+        s += wab
+        if lam_v is not None:
+            mv += r2 * dwr
+        if lam_c is not None:
+            mc += r2 * r2 * dwr / (r2 + eta2)
     return s, mv, mc
 
 
 @njit(parallel=True, cache=True, fastmath=True)
-def density_summation(grid, h, x, y, m, start, wx, wy, wstart, rho, lam_v, lam_c):
-    """Kernel sums: rho_a = m_a sum_b W_ab (own mass, over fluid and dummies), and
-    the Laplacian renormalisation factors of :mod:`.laplacian` (``lam_v`` for
-    viscosity, ``lam_c`` for conduction) where those arrays are given.
+def density_summation(grid, ipx, ipy, h, x, y, m, nbr, cnt, wx, wy, wnbr, wcnt, rho, lam_v, lam_c):
+    """Kernel sums: rho_a = m_a sum_b W_ab (own mass, over fluid and dummies, self
+    included), and the Laplacian renormalisation factors of :mod:`.laplacian`
+    (``lam_v`` for viscosity, ``lam_c`` for conduction) where those arrays are given.
     """
-    support2 = 4.0 * h * h
     eta2 = ETA2 * h * h
+    w0 = w(0.0, h)
     for a in prange(x.size):
-        ix, iy = home_cell(x[a], y[a], grid)
-        acc = (0.0, 0.0, 0.0)
-        for dj in range(-1, 2):
-            for di in range(-1, 2):
-                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
-                if c < 0:
-                    continue
-                acc = _kernel_sums(acc, start[c], start[c + 1], sx, sy, x[a], y[a], h, support2, eta2,
-                                   x, y, lam_v, lam_c)
-                if wx is not None:
-                    acc = _kernel_sums(acc, wstart[c], wstart[c + 1], sx, sy, x[a], y[a], h, support2, eta2,
-                                       wx, wy, lam_v, lam_c)
+        acc = _kernel_sums((w0, 0.0, 0.0), a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, eta2,
+                           x, y, lam_v, lam_c)
+        if wx is not None:
+            acc = _kernel_sums(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, eta2,
+                               wx, wy, lam_v, lam_c)
         s, mv, mc = acc
         if rho is not None:
             rho[a] = m[a] * s
@@ -222,10 +219,10 @@ def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
 
 
 @njit(inline="always", cache=True)
-def _gather_rates(acc, lo, hi, skip, sx, sy, xa, ya, h, support2, own,
+def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
                   x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho, gc, inv_w_dx):
-    """Add the pair terms of particle a with the points lo..hi (but ``skip``) of one
-    source set (fluid, or walls with ``lam_v = lam_c = None``) to the 12 sums in ``acc``.
+    """Add the pair terms of particle a with its listed neighbours in one source set
+    (fluid, or walls with ``lam_v = lam_c = None``) to the 12 sums in ``acc``.
 
     ``own`` holds particle a's values (V, rho, p, u, v, T, k, lambda_v, lambda_c);
     (at most 30 arguments: a longer call compiles to CALL_FUNCTION_EX, which Numba
@@ -233,14 +230,13 @@ def _gather_rates(acc, lo, hi, skip, sx, sy, xa, ya, h, support2, own,
     """
     va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a = own
     fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
-    for b in range(lo, hi):
-        if b == skip:
-            continue
-        rx = xa - x[b] - sx
-        ry = ya - y[b] - sy
+    px = grid[6]
+    py = grid[7]
+    for j in range(cnt[a]):
+        b = nbr[a, j]
+        rx = minimum_image(xa - x[b], px, ipx)
+        ry = minimum_image(ya - y[b], py, ipy)
         r2 = rx * rx + ry * ry
-        if r2 >= support2:
-            continue
         lv = lv_a
         lc = lc_a
         if lam_v is not None:
@@ -268,9 +264,9 @@ def _gather_rates(acc, lo, hi, skip, sx, sy, xa, ya, h, support2, own,
 
 
 @njit(parallel=True, cache=True, fastmath=True)
-def fluid_rates(grid, h, eta, delta_hc0,
-                x, y, m, vol, rho, p, u, v, T, k, bx, by, start,
-                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, wstart,
+def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
+                x, y, m, vol, rho, p, u, v, T, k, bx, by, nbr, cnt,
+                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, wnbr, wcnt,
                 ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, lam_v, lam_c):
     """Rates of every fluid particle from the effects whose arrays are present.
 
@@ -280,9 +276,7 @@ def fluid_rates(grid, h, eta, delta_hc0,
     condition gave them); ``gc`` present: the particle-shifting gradients
     (:mod:`.shifting`) of concentration, u, v and T.
     """
-    support2 = 4.0 * h * h
     for a in prange(x.size):
-        ix, iy = home_cell(x[a], y[a], grid)
         m_a = m[a]
         va = vol[a]
         rho_a = rho[a]
@@ -306,18 +300,13 @@ def fluid_rates(grid, h, eta, delta_hc0,
             lc_a = lam_c[a]
         own = (va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a)
         acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-        for dj in range(-1, 2):
-            for di in range(-1, 2):
-                c, sx, sy = neighbour_cell(ix, iy, di, dj, grid)
-                if c < 0:
-                    continue
-                acc = _gather_rates(acc, start[c], start[c + 1], a, sx, sy, x[a], y[a], h, support2, own,
-                                    x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho,
-                                    gc, inv_w_dx)
-                if wx is not None:
-                    acc = _gather_rates(acc, wstart[c], wstart[c + 1], -1, sx, sy, x[a], y[a], h, support2, own,
-                                        wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, delta_hc0,
-                                        drho, gc, inv_w_dx)
+        acc = _gather_rates(acc, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, own,
+                            x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho,
+                            gc, inv_w_dx)
+        if wx is not None:
+            acc = _gather_rates(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, own,
+                                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, delta_hc0,
+                                drho, gc, inv_w_dx)
         fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
         if p is not None:
             if bx is not None:

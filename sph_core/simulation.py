@@ -7,6 +7,8 @@ specialised to exactly the scene's effects.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sphv_common.errors import SceneError
@@ -17,7 +19,7 @@ from .effects.body_force import uniform_body_force
 from .geometry import build_layout
 from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
 from .kernel import SUPPORT, w
-from .neighbours import CellGrid, sort_by_cell, wrap_into_box
+from .neighbours import CellGrid, NeighbourLists, inverse_periods, sort_by_cell, wrap_into_box
 from .parameters import derive
 from .shifting import apply_shift
 from .state import Fluid, Walls
@@ -42,6 +44,7 @@ class Simulation:
             self.grid = CellGrid.covering(lay.lo, lay.hi, SUPPORT * P.h, lay.periodic)
         except ValueError as err:
             raise SceneError("resolution", str(err)) from None
+        self.inv_periods = inverse_periods(self.grid)
         n = lay.x.size
         fluid = Fluid(x=lay.x, y=lay.y, m=np.ones(n), rho=np.full(n, P.rho0), pid=np.arange(n))
         if self.moving:
@@ -68,6 +71,10 @@ class Simulation:
                 fluid.lam_c = np.ones(n)
         self.fluid = fluid
         self.walls = self._build_walls(lay, eff) if lay.wall_x.size else None
+        # room for twice the neighbours of a square lattice (rows grow if ever short)
+        capacity = int(2.0 * math.pi * (SUPPORT * P.h / P.dx) ** 2) + 8
+        self.fluid_nbrs = NeighbourLists(n, capacity)
+        self.wall_nbrs = NeighbourLists(n, capacity) if self.walls is not None else None
         self._sort_walls()
         self._sort_fluid()
         self._initial_density(scene)
@@ -107,25 +114,33 @@ class Simulation:
         self.walls.permute(order)
 
     def _sort_fluid(self, derived: bool = True):
-        """Reorder the fluid by cell; ``derived=False`` skips the fields the next evaluation recomputes."""
-        order, self.start = sort_by_cell(self.fluid.x, self.fluid.y, self.grid)
-        self.fluid.permute(order, derived)
+        """Reorder the fluid by cell and rebuild the neighbour lists; ``derived=False``
+        skips the fields the next evaluation recomputes."""
+        f, radius = self.fluid, SUPPORT * self.params.h
+        order, self.start = sort_by_cell(f.x, f.y, self.grid)
+        f.permute(order, derived)
+        self.fluid_nbrs.build(self.grid, radius, f.x, f.y, self.start, f.x, f.y, self.start, True)
+        if self.walls is not None:
+            self.wall_nbrs.build(self.grid, radius, f.x, f.y, self.start, self.walls.x, self.walls.y,
+                                self.wall_start, False)
 
     def _initial_density(self, scene):
         """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""
         f, P = self.fluid, self.params
         kernel_sum = np.empty(f.n)
-        passes.density_summation(self.grid.params, P.h, f.x, f.y, np.ones(f.n), self.start,
-                                 *self._wall_positions(), kernel_sum, f.lam_v, f.lam_c)
+        passes.density_summation(self.grid.params, *self.inv_periods, P.h, f.x, f.y, np.ones(f.n),
+                                 *self._neighbours(), kernel_sum, f.lam_v, f.lam_c)
         p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g) if self.moving else np.zeros(f.n)
         rho_target = P.rho0 + p0 / (P.c0 * P.c0)
         f.m = masses_for_density(rho_target, kernel_sum)
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
 
-    def _wall_positions(self):
-        w = self.walls
-        return (None, None, None) if w is None else (w.x, w.y, self.wall_start)
+    def _neighbours(self):
+        """(fluid list, its counts, wall x, wall y, wall list, its counts) for the density pass."""
+        fl, w = self.fluid_nbrs, self.walls
+        walls = (None,) * 4 if w is None else (w.x, w.y, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
+        return (fl.nbr, fl.cnt, *walls)
 
     # -- one force evaluation ------------------------------------------------
     def evaluate(self) -> None:
@@ -134,7 +149,7 @@ class Simulation:
         if self.moving:
             self._sort_fluid(derived=False)
             if self.summation or f.lam_v is not None or f.lam_c is not None:
-                passes.density_summation(grid, P.h, f.x, f.y, f.m, self.start, *self._wall_positions(),
+                passes.density_summation(grid, *self.inv_periods, P.h, f.x, f.y, f.m, *self._neighbours(),
                                          f.rho if self.summation else None, f.lam_v, f.lam_c)
             passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
         if w is not None:
@@ -142,11 +157,12 @@ class Simulation:
                                   f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
                                   w.x, w.y, w.m, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
                                   w.p, w.rho, w.vol, w.u, w.v, w.T)
-            wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_start)
+            wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
         else:
-            wargs = (None,) * 10
-        passes.fluid_rates(grid, P.h, P.eta, P.delta_hc0,
-                           f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by, self.start,
+            wargs = (None,) * 11
+        passes.fluid_rates(grid, *self.inv_periods, P.h, P.eta, P.delta_hc0,
+                           f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by,
+                           self.fluid_nbrs.nbr, self.fluid_nbrs.cnt,
                            *wargs, f.ax, f.ay, f.dT, f.drho,
                            self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.lam_v, f.lam_c)
 
