@@ -21,9 +21,10 @@ from numba import njit, prange
 
 from .effects.conduction import ETA2, conduction_pair
 from .effects.continuity import continuity_pair
-from .effects.pressure import eos, inverse_eos, pressure_pair
+from .effects.pressure import eos, inverse_eos, pressure_difference_pair, pressure_pair
 from .effects.viscosity import viscous_pair
 from .effects.walls import ghost_value, mls_linear, wall_pressure
+from .gradient_correction import corrected, moment_pair
 from .kernel import dw_over_r, w, w_and_dw_over_r
 from .laplacian import laplacian_factor
 from .neighbours import home_cell, minimum_image, neighbour_cell
@@ -175,11 +176,12 @@ def update_dummies(grid, h, rho0, c0, p_b,
 
 @njit(inline="always", cache=True)
 def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-          b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho):
+          b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho, kgc):
     """All pair terms of (a, b), b indexing the neighbour arrays given.
 
     Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt; drho_a/dt). ``p``, ``eta``,
-    ``T`` and ``drho`` are ``None`` for a disabled effect (pruned at compile time).
+    ``T`` and ``drho`` are ``None`` for a disabled effect (pruned at compile time);
+    ``kgc`` not ``None``: the corrected pressure gradient, summed apart by the caller.
     ``lv``, ``lc``: the pair's Laplacian factors (:mod:`.laplacian`) for
     viscosity and conduction.
     """
@@ -189,9 +191,10 @@ def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
     q = 0.0
     dr = 0.0
     if p is not None:
-        s = pressure_pair(va * va, vb * vb, rho_a, rho[b], p_a, p[b], dwr)
-        fx += s * rx
-        fy += s * ry
+        if kgc is None:
+            s = pressure_pair(va * va, vb * vb, rho_a, rho[b], p_a, p[b], dwr)
+            fx += s * rx
+            fy += s * ry
     if eta is not None:
         s = lv * viscous_pair(va * va, vb * vb, eta, dwr)
         fx += s * (u_a - u[b])
@@ -204,8 +207,9 @@ def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
 
 
 @njit(inline="always", cache=True)
-def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
-    """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T pieces."""
+def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b, vol, u, v, T, rho, drho, inv_w_dx):
+    """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T and
+    (continuity density, ``drho`` given) grad rho pieces."""
     vb = vol[b]
     gx = vb * rx * dwr
     gy = vb * ry * dwr
@@ -215,21 +219,26 @@ def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx):
     dt_ = 0.0
     if T is not None:
         dt_ = T[b] - t_a
-    return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy
+    dp = 0.0
+    if drho is not None:
+        dp = rho[b] - rho_a
+    return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy, dp * gx, dp * gy
 
 
 @njit(inline="always", cache=True)
 def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
-                  x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho, gc, inv_w_dx):
+                  x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho, gc, inv_w_dx, kgc):
     """Add the pair terms of particle a with its listed neighbours in one source set
-    (fluid, or walls with ``lam_v = lam_c = None``) to the 12 sums in ``acc``.
+    (fluid, or walls with ``lam_v = lam_c = None``) to the 19 sums in ``acc``: force,
+    heat, drho/dt, the shifting gradients and, with ``kgc``, the uncorrected pressure
+    gradient and the moment matrix of :mod:`.gradient_correction`.
 
     ``own`` holds particle a's values (V, rho, p, u, v, T, k, lambda_v, lambda_c);
     (at most 30 arguments: a longer call compiles to CALL_FUNCTION_EX, which Numba
     cannot inline).
     """
     va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a = own
-    fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
+    fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
     px = grid[6]
     py = grid[7]
     for j in range(cnt[a]):
@@ -245,13 +254,22 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
             lc = 0.5 * (lc_a + lam_c[b])
         dwr = dw_over_r(r2, h)
         gx, gy, gq, gr = _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-                               b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho)
+                               b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho, kgc)
+        if kgc is not None:
+            s = pressure_difference_pair(vol[b], p_a, p[b], dwr)
+            gpx += s * rx
+            gpy += s * ry
+            m0, m1, m2 = moment_pair(vol[b], rx, ry, dwr)
+            mxx += m0
+            mxy += m1
+            myy += m2
         fx += gx
         fy += gy
         q += gq
         dr += gr
         if gc is not None:
-            s0, s1, s2, s3, s4, s5, s6, s7 = _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, b, vol, u, v, T, inv_w_dx)
+            s0, s1, s2, s3, s4, s5, s6, s7, s8, s9 = _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b,
+                                                                 vol, u, v, T, rho, drho, inv_w_dx)
             c0x += s0
             c0y += s1
             g00 += s2
@@ -260,21 +278,25 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
             g11 += s5
             g20 += s6
             g21 += s7
-    return fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21
+            g30 += s8
+            g31 += s9
+    return fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy
 
 
 @njit(parallel=True, cache=True, fastmath=True)
 def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
                 x, y, m, vol, rho, p, u, v, T, k, bx, by, nbr, cnt,
                 wx, wy, wvol, wrho, wp, wu, wv, wT, wk, wnbr, wcnt,
-                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, lam_v, lam_c):
+                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, grho, lam_v, lam_c, kgc):
     """Rates of every fluid particle from the effects whose arrays are present.
 
     ``p`` present: pressure force (:mod:`.effects.pressure`); ``eta``: viscosity;
     ``T``: conduction; ``drho``: continuity density; ``bx``: body force;
     ``wx``: walls (dummy particles as neighbours, with the values the wall
     condition gave them); ``gc`` present: the particle-shifting gradients
-    (:mod:`.shifting`) of concentration, u, v and T.
+    (:mod:`.shifting`) of concentration, u, v, T and (``grho``) rho; ``kgc`` not ``None``: the
+    corrected pressure gradient (:mod:`.gradient_correction`) in place of the
+    conservative pressure force.
     """
     for a in prange(x.size):
         m_a = m[a]
@@ -299,15 +321,19 @@ def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
         if lam_c is not None:
             lc_a = lam_c[a]
         own = (va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a)
-        acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        acc = (0.0,) * 19
         acc = _gather_rates(acc, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, own,
                             x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho,
-                            gc, inv_w_dx)
+                            gc, inv_w_dx, kgc)
         if wx is not None:
             acc = _gather_rates(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, own,
                                 wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, delta_hc0,
-                                drho, gc, inv_w_dx)
-        fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21 = acc
+                                drho, gc, inv_w_dx, kgc)
+        fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
+        if kgc is not None:
+            gpx, gpy = corrected(gpx, gpy, mxx, mxy, myy)
+            fx -= va * gpx
+            fy -= va * gpy
         if p is not None:
             if bx is not None:
                 fx += m_a * bx[a]
@@ -328,3 +354,6 @@ def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
             if gT is not None:
                 gT[a, 0] = g20
                 gT[a, 1] = g21
+            if grho is not None:
+                grho[a, 0] = g30
+                grho[a, 1] = g31

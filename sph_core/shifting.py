@@ -10,7 +10,9 @@ delta+-SPH, Comput. Phys. Commun. 215, 110, eq. 15):
 
 with U = fluid.U_ref, capped at |dr_a| <= 0.1 h, and every transported field
 phi (u, v, T) corrected to the new position to first order,
-phi_a += dr_a . grad phi_a, grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab.
+phi_a += dr_a . grad phi_a, grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab;
+with continuity density rho is such a field too (Sun et al. 2017, sec. 2.3),
+while summation density is recomputed from the new positions.
 R and n are Monaghan's (2000) tensile-correction constants that Sun et al. use;
 the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out.
 """
@@ -33,8 +35,8 @@ def shift_weight(w_ab, inv_w_dx):
 
 
 @njit(parallel=True, cache=True)
-def apply_shift(scale, h, x, y, u, v, T, gc, gu, gv, gT):
-    """Move particles by dr = -scale * gc and correct u, v (and T) to first order."""
+def apply_shift(scale, h, x, y, u, v, T, rho, gc, gu, gv, gT, grho):
+    """Move particles by dr = -scale * gc and correct u, v (and T, and a continuity rho) to first order."""
     cap = CAP * h
     for a in prange(x.size):
         dx = -scale * gc[a, 0]
@@ -49,3 +51,5 @@ def apply_shift(scale, h, x, y, u, v, T, gc, gu, gv, gT):
         v[a] += dx * gv[a, 0] + dy * gv[a, 1]
         if T is not None:
             T[a] += dx * gT[a, 0] + dy * gT[a, 1]
+        if rho is not None:
+            rho[a] += dx * grho[a, 0] + dy * grho[a, 1]

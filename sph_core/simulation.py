@@ -35,6 +35,8 @@ class Simulation:
         self.moving = "pressure" in eff
         self.thermal = "conduction" in eff
         self.summation = scene["numerics"]["density"] == "summation"
+        # a flag the rates pass is compiled on: None prunes the corrected-gradient branch
+        self.kgc = 1.0 if scene["numerics"]["pressure_gradient"] == "corrected" and self.moving else None
         self.t = 0.0
         self.step_count = 0
 
@@ -57,6 +59,8 @@ class Simulation:
                 fluid.drho = np.zeros(n)
             if scene["numerics"]["shifting"] == "fickian":
                 fluid.gc, fluid.gu, fluid.gv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+                if not self.summation:
+                    fluid.grho = np.zeros((n, 2))
         if self.thermal:
             fluid.T = initial_temperature(scene, n)
             fluid.k = np.full(n, P.k)
@@ -157,6 +161,12 @@ class Simulation:
                                   f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
                                   w.x, w.y, w.m, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
                                   w.p, w.rho, w.vol, w.u, w.v, w.T)
+        self.rates()
+
+    def rates(self) -> None:
+        """The rates pass alone, from the current density, pressure and wall values."""
+        f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
+        if w is not None:
             wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
         else:
             wargs = (None,) * 11
@@ -164,7 +174,7 @@ class Simulation:
                            f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by,
                            self.fluid_nbrs.nbr, self.fluid_nbrs.cnt,
                            *wargs, f.ax, f.ay, f.dT, f.drho,
-                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.lam_v, f.lam_c)
+                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.grho, f.lam_v, f.lam_c, self.kgc)
 
     def shift(self, dt: float) -> None:
         """Particle shifting after a step (:mod:`.shifting`), when the scene asks for it."""
@@ -172,7 +182,8 @@ class Simulation:
         if f.gc is None:
             return
         apply_shift(4.0 * P.h * self.scene["fluid"]["U_ref"] * dt, P.h,
-                    f.x, f.y, f.u, f.v, f.T, f.gc, f.gu, f.gv, f.gT)
+                    f.x, f.y, f.u, f.v, f.T, f.rho if f.grho is not None else None,
+                    f.gc, f.gu, f.gv, f.gT, f.grho)
         self.wrap_periodic()
 
     def wrap_periodic(self) -> None:

@@ -31,7 +31,7 @@ class _ParticleArrays:
 class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
 
-    DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "gT")
+    DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "gT", "grho")
 
     x: np.ndarray
     y: np.ndarray
@@ -56,6 +56,7 @@ class Fluid(_ParticleArrays):
     gu: np.ndarray | None = None     # shifting: grad u, grad v, grad T (n, 2)
     gv: np.ndarray | None = None
     gT: np.ndarray | None = None
+    grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
 
 
 @dataclass

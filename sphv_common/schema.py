@@ -131,6 +131,8 @@ NUMERICS_SECTION = {
     "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian)",
                        choices=("renormalised", "standard")),
     "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
+    "pressure_gradient": Field("str", "conservative", "pressure-gradient form (sph_core.effects.pressure, "
+                               "sph_core.gradient_correction)", choices=("conservative", "corrected")),
 }
 
 REFERENCE_SECTION = {

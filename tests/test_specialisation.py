@@ -67,3 +67,20 @@ def test_result_does_not_depend_on_the_thread_count():
     two = run(sc, threads=2).fields
     for name in ("x", "y", "u", "v", "rho"):
         assert np.array_equal(one[name], two[name]), name
+
+
+def test_jit_cache_is_keyed_on_every_source_file(tmp_path, monkeypatch):
+    """Numba's cache checks only the defining file's timestamp; ours changes directory when
+    any solver source changes, e.g. an inlined pair term in effects/pressure.py."""
+    import shutil
+    import numba
+    from sph_core import jit_cache
+
+    assert numba.config.CACHE_DIR.endswith("numba-" + jit_cache.source_digest()) or "sphv-" in numba.config.CACHE_DIR
+    copy = tmp_path / "sph_core"
+    shutil.copytree(jit_cache.PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(jit_cache, "PACKAGE", copy)
+    before = jit_cache.source_digest()
+    pressure = copy / "effects" / "pressure.py"
+    pressure.write_text(pressure.read_text() + "\n# edited\n")
+    assert jit_cache.source_digest() != before

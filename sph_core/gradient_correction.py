@@ -1,0 +1,37 @@
+"""Kernel-gradient correction: SPH gradients exact for linear fields (numerics).
+
+The SPH gradient grad f_a ~ sum_b V_b (f_b - f_a) grad_a W_ab reproduces a
+linear field only where the first-moment matrix
+
+    M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab = -sum_b V_b r_ab (x) r_ab (dW/dr)_ab / r_ab
+
+is the identity: on an undisturbed lattice, not where the flow has strained
+the particles into an anisotropic arrangement (the hyperbolic points of the
+Taylor-Green vortex). The corrected gradient is M_a^{-1} times the sum
+(Bonet & Lok 1999, Comput. Methods Appl. Mech. Eng. 180, 97, eq. 39;
+Randles & Libersky 1996). M_a is symmetric; where it is near singular
+(det M_a below ``MIN_DET``, a particle with too few or collinear neighbours)
+the uncorrected sum is kept.
+"""
+from __future__ import annotations
+
+from numba import njit
+
+MIN_DET = 1e-3
+"""Smallest det M_a (M = I on a full lattice) for which the correction is applied."""
+
+
+@njit(inline="always", cache=True)
+def moment_pair(vb, rx, ry, dwr):
+    """Pair (a, b)'s contribution (xx, xy, yy) to M_a."""
+    s = -vb * dwr
+    return s * rx * rx, s * rx * ry, s * ry * ry
+
+
+@njit(inline="always", cache=True)
+def corrected(gx, gy, mxx, mxy, myy):
+    """M^{-1} (gx, gy) for the symmetric M = [[mxx, mxy], [mxy, myy]] (unchanged if M is near singular)."""
+    det = mxx * myy - mxy * mxy
+    if det < MIN_DET:
+        return gx, gy
+    return (myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det
