@@ -22,12 +22,13 @@ def test_hydrostatic_box_stays_at_rest():
 
 
 def test_taylor_green_decay_at_50():
-    """Goal 2 % at 50 per side (issue #2); measured 0.03 %.
+    """Goal 2 % at 50 per side (issue #2); measured 1.9 %.
 
     The figure is fragile: max|u| is dominated by particle noise, and
-    round-off-level code changes have moved it between 0.03 % and 3.1 %. The
-    100-per-side goal (1 %) is a gate of ``sphv verify`` (it takes minutes),
-    where it fails at 3.7 %."""
+    round-off-level code changes have moved it between 0.03 % and 3.1 %
+    (summation order alone). The mode amplitude (``mode_amplitude_rel_error``)
+    is 4.4 % low at 50 per side, so the pass owes something to noise. The
+    100-per-side goal (1 %) is a gate of ``sphv verify``, where it fails at 3.8 %."""
     resolution, goal = 50, 0.02
     result, _ = run_case("taylor_green", f"resolution={resolution}")
     m = result["metrics"]

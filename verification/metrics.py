@@ -5,7 +5,11 @@ Every metric compares the particles with an exact solution of
 
 * conduction: ``l2_rel_error`` = ||T - T_exact||_2 / ||T_exact - T_wall||_2 over particles;
 * taylor_green: ``decay_rel_error`` = |max|u| - U exp(-8 pi^2 t/Re)| / (U exp(-8 pi^2 t/Re)),
-  ``l1_velocity_error`` = sum |u - u_exact| / sum |u_exact| (vector magnitudes);
+  ``l1_velocity_error`` = sum |u - u_exact| / sum |u_exact| (vector magnitudes),
+  ``mode_amplitude_rel_error`` = |A - 1| with A = sum u.u_exact / sum |u_exact|^2,
+  the least-squares amplitude of the exact mode in the particle velocities (a
+  diagnostic: it measures the decay rate free of the particle noise that
+  max|u| picks up);
 * poiseuille: ``centerline_rel_error`` = |<u> - <u_exact>| / <u_exact> over the two
   particle rows next to the centre line, u_exact the start-up solution at t_end
   (which equals the steady one to within ``transient_fraction``);
@@ -47,9 +51,10 @@ def _taylor_green(scene, f, result):
     exact_max = analytic.taylor_green_speed_max(result["t_end"], nu, amp, length)
     ue, ve = analytic.taylor_green_velocity(f["x"], f["y"], result["t_end"], nu, amp, length)
     l1 = np.sum(np.hypot(f["u"] - ue, f["v"] - ve)) / np.sum(np.hypot(ue, ve))
+    mode = np.sum(f["u"] * ue + f["v"] * ve) / np.sum(ue * ue + ve * ve)
     return {"decay_rel_error": float(abs(speed.max() - exact_max) / exact_max),
             "speed_max": float(speed.max()), "speed_max_exact": exact_max,
-            "l1_velocity_error": float(l1)}
+            "l1_velocity_error": float(l1), "mode_amplitude_rel_error": float(abs(mode - 1.0))}
 
 
 def _poiseuille(scene, f, result):

@@ -57,7 +57,8 @@ def main(args) -> int:
         ok = res["status"] == "ok" and value <= goal
         gates.append({"case": name, "settings": " ".join(overrides), "metric": metric, "value": value,
                       "goal": f"<= {goal:g}", "source": source, "passed": bool(ok),
-                      "wall_time_s": res["wall_time_s"], "particles": res["particles"], "status": res["status"]})
+                      "wall_time_s": res["wall_time_s"], "particles": res["particles"], "status": res["status"],
+                      "metrics": res["metrics"]})
     name, levels, metric, goal, source = ORDER_STUDY
     errs = [_run(name, [f"resolution={r}"], args.threads, cache)["metrics"][metric] for r in levels]
     order = float(np.polyfit(np.log([1.0 / r for r in levels]), np.log(errs), 1)[0])
