@@ -155,6 +155,15 @@ def minimum_image(r, period, inv_period):
     return r - period * np.rint(r * inv_period)
 
 
+@njit(inline="always", cache=True)
+def listed_pair(a, k, nbr, xa, ya, x, y, grid, ipx, ipy):
+    """(b, r_ab x, r_ab y, r_ab^2) of the k-th listed neighbour b of point a at (xa, ya)."""
+    b = nbr[a, k]
+    rx = minimum_image(xa - x[b], grid[6], ipx)
+    ry = minimum_image(ya - y[b], grid[7], ipy)
+    return b, rx, ry, rx * rx + ry * ry
+
+
 def inverse_periods(grid: "CellGrid") -> tuple[float, float]:
     """(1/period_x, 1/period_y), 0.0 on a bounded axis, for :func:`minimum_image`."""
     return (1.0 / grid.period_x if grid.period_x > 0.0 else 0.0,

@@ -27,7 +27,7 @@ from .effects.walls import ghost_value, mls_linear, wall_pressure
 from .gradient_correction import corrected, moment_pair
 from .kernel import dw_over_r, w, w_and_dw_over_r
 from .laplacian import laplacian_factor
-from .neighbours import home_cell, minimum_image, neighbour_cell
+from .neighbours import home_cell, listed_pair, neighbour_cell
 from .shifting import shift_weight
 
 
@@ -35,13 +35,8 @@ from .shifting import shift_weight
 def _kernel_sums(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, eta2, x, y, lam_v, lam_c):
     """Add sum W, sum r^2 dW/dr / r and sum r^4 (dW/dr)/r/(r^2 + eta^2) over the listed neighbours of a."""
     s, mv, mc = acc
-    px = grid[6]
-    py = grid[7]
     for k in range(cnt[a]):
-        b = nbr[a, k]
-        rx = minimum_image(xa - x[b], px, ipx)
-        ry = minimum_image(ya - y[b], py, ipy)
-        r2 = rx * rx + ry * ry
+        b, rx, ry, r2 = listed_pair(a, k, nbr, xa, ya, x, y, grid, ipx, ipy)
         wab, dwr = w_and_dw_over_r(r2, h)
         s += wab
         if lam_v is not None:
@@ -239,13 +234,8 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
     """
     va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a = own
     fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
-    px = grid[6]
-    py = grid[7]
     for j in range(cnt[a]):
-        b = nbr[a, j]
-        rx = minimum_image(xa - x[b], px, ipx)
-        ry = minimum_image(ya - y[b], py, ipy)
-        r2 = rx * rx + ry * ry
+        b, rx, ry, r2 = listed_pair(a, j, nbr, xa, ya, x, y, grid, ipx, ipy)
         lv = lv_a
         lc = lc_a
         if lam_v is not None:
