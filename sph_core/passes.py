@@ -4,7 +4,10 @@ Three passes make one force evaluation:
 
 1. :func:`density_summation`: rho_a = m_a sum_b W_ab over fluid and wall particles;
 2. :func:`update_dummies`: the wall condition (:mod:`.effects.walls`) on every dummy;
-3. :func:`fluid_rates`: dv/dt, dT/dt and drho/dt of every fluid particle.
+3. :func:`fluid_rates`: dv/dt and dT/dt of every fluid particle.
+
+With continuity density, :func:`density_rate` (drho/dt) takes the place of the
+summation in step 1 (see :mod:`.integrator` for when it is applied).
 
 Every loop is a ``prange`` over the particles being updated that gathers from
 neighbours and writes only its own slot (no scatter, no atomics). Arguments
@@ -20,7 +23,7 @@ from __future__ import annotations
 from numba import njit, prange
 
 from .effects.conduction import ETA2, conduction_pair
-from .effects.continuity import continuity_pair
+from .effects.continuity import continuity_pair, density_diffusion_pair
 from .effects.pressure import eos, inverse_eos, pressure_difference_pair, pressure_pair
 from .effects.viscosity import viscous_pair
 from .effects.walls import ghost_value, mls_linear, wall_pressure
@@ -170,13 +173,63 @@ def update_dummies(grid, h, rho0, c0, p_b,
 
 
 @njit(inline="always", cache=True)
+def _gather_divergence(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, rho_a, u_a, v_a,
+                       x, y, vol, rho, u, v, delta_hc0, kgc):
+    """Add the continuity terms of particle a with its listed neighbours in one source
+    set to the 8 sums in ``acc``: drho/dt (all of it, or with ``kgc`` the
+    diffusion part only), and with ``kgc`` the uncorrected grad u, grad v and the
+    moment matrix of :mod:`.gradient_correction`."""
+    dr, g00, g01, g10, g11, mxx, mxy, myy = acc
+    for j in range(cnt[a]):
+        b, rx, ry, r2 = listed_pair(a, j, nbr, xa, ya, x, y, grid, ipx, ipy)
+        dwr = dw_over_r(r2, h)
+        vb = vol[b]
+        if kgc is None:
+            dr += continuity_pair(rho_a, rho[b], vb, u_a - u[b], v_a - v[b], rx, ry, dwr, delta_hc0)
+        else:
+            dr += density_diffusion_pair(rho_a, rho[b], vb, dwr, delta_hc0)
+            gx = vb * rx * dwr
+            gy = vb * ry * dwr
+            du = u[b] - u_a
+            dv = v[b] - v_a
+            g00 += du * gx
+            g01 += du * gy
+            g10 += dv * gx
+            g11 += dv * gy
+            m0, m1, m2 = moment_pair(vb, rx, ry, dwr)
+            mxx += m0
+            mxy += m1
+            myy += m2
+    return dr, g00, g01, g10, g11, mxx, mxy, myy
+
+
+@njit(parallel=True, cache=True, fastmath=True)
+def density_rate(grid, ipx, ipy, h, delta_hc0, x, y, vol, rho, u, v, nbr, cnt,
+                 wx, wy, wvol, wrho, wu, wv, wnbr, wcnt, drho, kgc):
+    """drho/dt of every fluid particle by the continuity equation (:mod:`.effects.continuity`),
+    over fluid and dummy neighbours; with ``kgc`` the divergence is kernel-gradient corrected."""
+    for a in prange(x.size):
+        acc = _gather_divergence((0.0,) * 8, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, rho[a], u[a], v[a],
+                                 x, y, vol, rho, u, v, delta_hc0, kgc)
+        if wx is not None:
+            acc = _gather_divergence(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, rho[a], u[a], v[a],
+                                     wx, wy, wvol, wrho, wu, wv, delta_hc0, kgc)
+        dr, g00, g01, g10, g11, mxx, mxy, myy = acc
+        if kgc is not None:
+            dudx, _ = corrected(g00, g01, mxx, mxy, myy)
+            _, dvdy = corrected(g10, g11, mxx, mxy, myy)
+            dr -= rho[a] * (dudx + dvdy)
+        drho[a] = dr
+
+
+@njit(inline="always", cache=True)
 def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-          b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho, kgc):
+          b, vol, rho, p, u, v, T, k, eta, kgc):
     """All pair terms of (a, b), b indexing the neighbour arrays given.
 
-    Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt; drho_a/dt). ``p``, ``eta``,
-    ``T`` and ``drho`` are ``None`` for a disabled effect (pruned at compile time);
-    ``kgc`` not ``None``: the corrected pressure gradient, summed apart by the caller.
+    Returns (m_a dv_a/dt x, y; m_a c_p dT_a/dt). ``p``, ``eta`` and ``T`` are
+    ``None`` for a disabled effect (pruned at compile time); ``kgc`` not
+    ``None``: the corrected pressure gradient, summed apart by the caller.
     ``lv``, ``lc``: the pair's Laplacian factors (:mod:`.laplacian`) for
     viscosity and conduction.
     """
@@ -184,7 +237,6 @@ def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
     fx = 0.0
     fy = 0.0
     q = 0.0
-    dr = 0.0
     if p is not None:
         if kgc is None:
             s = pressure_pair(va * va, vb * vb, rho_a, rho[b], p_a, p[b], dwr)
@@ -196,15 +248,13 @@ def _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
         fy += s * (v_a - v[b])
     if T is not None:
         q += lc * conduction_pair(va, vb, k_a, k[b], t_a, T[b], r2, dwr, h)
-    if drho is not None:
-        dr += continuity_pair(rho_a, rho[b], vb, u_a - u[b], v_a - v[b], rx, ry, dwr, delta_hc0)
-    return fx, fy, q, dr
+    return fx, fy, q
 
 
 @njit(inline="always", cache=True)
-def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b, vol, u, v, T, rho, drho, inv_w_dx):
+def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b, vol, u, v, T, rho, grho, inv_w_dx):
     """Shifting terms of (a, b): concentration gradient and grad u, grad v, grad T and
-    (continuity density, ``drho`` given) grad rho pieces."""
+    (continuity density, ``grho`` given) grad rho pieces."""
     vb = vol[b]
     gx = vb * rx * dwr
     gy = vb * ry * dwr
@@ -215,17 +265,17 @@ def _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b, vol, u, v, T, rho, 
     if T is not None:
         dt_ = T[b] - t_a
     dp = 0.0
-    if drho is not None:
+    if grho is not None:
         dp = rho[b] - rho_a
     return s * gx, s * gy, du * gx, du * gy, dv * gx, dv * gy, dt_ * gx, dt_ * gy, dp * gx, dp * gy
 
 
 @njit(inline="always", cache=True)
 def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
-                  x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho, gc, inv_w_dx, kgc):
+                  x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, gc, grho, inv_w_dx, kgc):
     """Add the pair terms of particle a with its listed neighbours in one source set
-    (fluid, or walls with ``lam_v = lam_c = None``) to the 19 sums in ``acc``: force,
-    heat, drho/dt, the shifting gradients and, with ``kgc``, the uncorrected pressure
+    (fluid, or walls with ``lam_v = lam_c = None``) to the 18 sums in ``acc``: force,
+    heat, the shifting gradients and, with ``kgc``, the uncorrected pressure
     gradient and the moment matrix of :mod:`.gradient_correction`.
 
     ``own`` holds particle a's values (V, rho, p, u, v, T, k, lambda_v, lambda_c);
@@ -233,7 +283,7 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
     cannot inline).
     """
     va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a = own
-    fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
+    fx, fy, q, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
     for j in range(cnt[a]):
         b, rx, ry, r2 = listed_pair(a, j, nbr, xa, ya, x, y, grid, ipx, ipy)
         lv = lv_a
@@ -243,8 +293,8 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
         if lam_c is not None:
             lc = 0.5 * (lc_a + lam_c[b])
         dwr = dw_over_r(r2, h)
-        gx, gy, gq, gr = _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
-                               b, vol, rho, p, u, v, T, k, eta, delta_hc0, drho, kgc)
+        gx, gy, gq = _pair(h, rx, ry, r2, dwr, va, rho_a, p_a, u_a, v_a, t_a, k_a, lv, lc,
+                           b, vol, rho, p, u, v, T, k, eta, kgc)
         if kgc is not None:
             s = pressure_difference_pair(vol[b], p_a, p[b], dwr)
             gpx += s * rx
@@ -256,10 +306,9 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
         fx += gx
         fy += gy
         q += gq
-        dr += gr
         if gc is not None:
             s0, s1, s2, s3, s4, s5, s6, s7, s8, s9 = _shift_pair(h, rx, ry, r2, dwr, u_a, v_a, t_a, rho_a, b,
-                                                                 vol, u, v, T, rho, drho, inv_w_dx)
+                                                                 vol, u, v, T, rho, grho, inv_w_dx)
             c0x += s0
             c0y += s1
             g00 += s2
@@ -270,18 +319,18 @@ def _gather_rates(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, own,
             g21 += s7
             g30 += s8
             g31 += s9
-    return fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy
+    return fx, fy, q, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy
 
 
 @njit(parallel=True, cache=True, fastmath=True)
-def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
+def fluid_rates(grid, ipx, ipy, h, eta,
                 x, y, m, vol, rho, p, u, v, T, k, bx, by, nbr, cnt,
                 wx, wy, wvol, wrho, wp, wu, wv, wT, wk, wnbr, wcnt,
-                ax, ay, dT, drho, inv_w_dx, gc, gu, gv, gT, grho, lam_v, lam_c, kgc):
+                ax, ay, dT, inv_w_dx, gc, gu, gv, gT, grho, lam_v, lam_c, kgc):
     """Rates of every fluid particle from the effects whose arrays are present.
 
     ``p`` present: pressure force (:mod:`.effects.pressure`); ``eta``: viscosity;
-    ``T``: conduction; ``drho``: continuity density; ``bx``: body force;
+    ``T``: conduction; ``bx``: body force;
     ``wx``: walls (dummy particles as neighbours, with the values the wall
     condition gave them); ``gc`` present: the particle-shifting gradients
     (:mod:`.shifting`) of concentration, u, v, T and (``grho``) rho; ``kgc`` not ``None``: the
@@ -311,15 +360,14 @@ def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
         if lam_c is not None:
             lc_a = lam_c[a]
         own = (va, rho_a, p_a, u_a, v_a, t_a, k_a, lv_a, lc_a)
-        acc = (0.0,) * 19
+        acc = (0.0,) * 18
         acc = _gather_rates(acc, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, own,
-                            x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, delta_hc0, drho,
-                            gc, inv_w_dx, kgc)
+                            x, y, vol, rho, p, u, v, T, k, lam_v, lam_c, eta, gc, grho, inv_w_dx, kgc)
         if wx is not None:
             acc = _gather_rates(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, own,
-                                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, delta_hc0,
-                                drho, gc, inv_w_dx, kgc)
-        fx, fy, q, dr, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
+                                wx, wy, wvol, wrho, wp, wu, wv, wT, wk, None, None, eta, gc, grho,
+                                inv_w_dx, kgc)
+        fx, fy, q, c0x, c0y, g00, g01, g10, g11, g20, g21, g30, g31, gpx, gpy, mxx, mxy, myy = acc
         if kgc is not None:
             gpx, gpy = corrected(gpx, gpy, mxx, mxy, myy)
             fx -= va * gpx
@@ -332,8 +380,6 @@ def fluid_rates(grid, ipx, ipy, h, eta, delta_hc0,
             ay[a] = fy / m_a
         if T is not None:
             dT[a] = q / m_a
-        if drho is not None:
-            drho[a] = dr
         if gc is not None:
             gc[a, 0] = c0x
             gc[a, 1] = c0y

@@ -147,8 +147,13 @@ class Simulation:
         return (fl.nbr, fl.cnt, *walls)
 
     # -- one force evaluation ------------------------------------------------
-    def evaluate(self) -> None:
-        """Neighbours, density, pressure, wall condition and rates at the current positions."""
+    def evaluate(self, dt: float = 0.0) -> None:
+        """Neighbours, density, pressure, wall condition and rates at the current positions.
+
+        With continuity density, ``dt`` > 0 first advances rho over the step just
+        drifted, rho += dt drho/dt, drho/dt taken at the new positions with the
+        half-step velocities (see :mod:`.integrator`).
+        """
         f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
         if self.moving:
             self._sort_fluid(derived=False)
@@ -156,12 +161,23 @@ class Simulation:
                 passes.density_summation(grid, *self.inv_periods, P.h, f.x, f.y, f.m, *self._neighbours(),
                                          f.rho if self.summation else None, f.lam_v, f.lam_c)
             passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
+            if f.drho is not None and dt > 0.0:
+                self._advance_continuity_density(dt)
         if w is not None:
             passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
                                   f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
                                   w.x, w.y, w.m, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
                                   w.p, w.rho, w.vol, w.u, w.v, w.T)
         self.rates()
+
+    def _advance_continuity_density(self, dt: float) -> None:
+        f, w, P = self.fluid, self.walls, self.params
+        wargs = (None,) * 8 if w is None else (w.x, w.y, w.vol, w.rho, w.u, w.v,
+                                               self.wall_nbrs.nbr, self.wall_nbrs.cnt)
+        passes.density_rate(self.grid.params, *self.inv_periods, P.h, P.delta_hc0, f.x, f.y, f.vol, f.rho,
+                            f.u, f.v, self.fluid_nbrs.nbr, self.fluid_nbrs.cnt, *wargs, f.drho, self.kgc)
+        f.rho += dt * f.drho
+        passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
 
     def rates(self) -> None:
         """The rates pass alone, from the current density, pressure and wall values."""
@@ -170,10 +186,10 @@ class Simulation:
             wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
         else:
             wargs = (None,) * 11
-        passes.fluid_rates(grid, *self.inv_periods, P.h, P.eta, P.delta_hc0,
+        passes.fluid_rates(grid, *self.inv_periods, P.h, P.eta,
                            f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by,
                            self.fluid_nbrs.nbr, self.fluid_nbrs.cnt,
-                           *wargs, f.ax, f.ay, f.dT, f.drho,
+                           *wargs, f.ax, f.ay, f.dT,
                            self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.grho, f.lam_v, f.lam_c, self.kgc)
 
     def shift(self, dt: float) -> None:

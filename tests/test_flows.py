@@ -22,28 +22,33 @@ def test_hydrostatic_box_stays_at_rest():
 
 
 def test_taylor_green_decay_at_50():
-    """Goal 2 % at 50 per side (issue #2); measured 1.9 %.
-
-    The figure is fragile: max|u| is dominated by particle noise, and
-    round-off-level code changes have moved it between 0.03 % and 3.1 %
-    (summation order alone). The mode amplitude (``mode_amplitude_rel_error``)
-    is 4.4 % low at 50 per side, so the pass owes something to noise. The
-    100-per-side goal (1 %) is a gate of ``sphv verify``, where it fails at 3.8 %."""
+    """Goal 2 % at 50 per side (issue #2); measured 0.72 %, the mode amplitude
+    (``mode_amplitude_rel_error``) 0.73 %. The 100-per-side goal (1 %) is a gate
+    of ``sphv verify`` (measured 0.42 %)."""
     resolution, goal = 50, 0.02
     result, _ = run_case("taylor_green", f"resolution={resolution}")
     m = result["metrics"]
     print(f"taylor-green {resolution}: decay_rel_error {m['decay_rel_error']:.4%}, l1 {m['l1_velocity_error']:.4%}")
     assert result["status"] == "ok"
     assert m["decay_rel_error"] <= goal
+    assert m["mode_amplitude_rel_error"] <= goal      # the decay itself, not only the noisy max|u|
 
 
 def test_poiseuille_with_continuity_density():
-    """The continuity-density option meets the same 1 % goal (measured 0.52 %).
-
-    Not under gravity: its Molteni-Colagrossi diffusion does not vanish in a
-    hydrostatic density gradient (see sph_core/effects/continuity.py); the
-    hydrostatic box reaches max|u|/c0 = 0.13 with it.
-    """
+    """The continuity-density option meets the same 1 % goal (measured 0.52 %)."""
     result, _ = run_case("poiseuille", "numerics.density=continuity")
     assert result["status"] == "ok"
     assert result["metrics"]["centerline_rel_error"] <= 0.01
+
+
+def test_hydrostatic_box_at_rest_with_continuity_density():
+    """Continuity density, with rho advanced in the drift (sph_core.integrator), keeps the
+    box at rest through 50 crossings (measured max|u|/c0 9.3e-5; 4.0e-7 with the
+    corrected gradients). Kicked with the velocities it reached 0.13."""
+    for extra in (["numerics.density=continuity"],
+                  ["numerics.density=continuity", "numerics.pressure_gradient=corrected"]):
+        result, _ = run_case("hydrostatic", *extra)
+        m = result["metrics"]
+        assert result["status"] == "ok"
+        assert m["max_speed_over_c0"] <= 1e-3
+        assert m["particles_escaped"] == 0

@@ -26,7 +26,7 @@ def _brute_density(sim):
 
 
 def test_periodic_density_matches_brute_force_after_a_shift():
-    sim = Simulation(scene("taylor_green", "resolution=20"))
+    sim = Simulation(scene("taylor_green", "resolution=20", "numerics.density=summation"))
     rng = np.random.default_rng(1)
     sim.fluid.x += 0.013 + 0.2 * sim.params.dx * rng.standard_normal(sim.fluid.n)
     sim.fluid.y -= 0.031

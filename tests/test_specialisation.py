@@ -46,7 +46,7 @@ def test_compiled_rates_pass_is_specialised_on_absent_effects():
     assert conduction, "no conduction-only specialisation compiled"
     assert flow, "no isothermal periodic specialisation compiled"
     for s in conduction:
-        for field in ("p", "u", "v", "eta", "ax", "ay", "drho", "bx"):
+        for field in ("p", "u", "v", "eta", "ax", "ay", "grho", "kgc", "bx"):
             assert s[field] == types.none, field
     for s in flow:
         for field in ("T", "k", "dT", "wx", "wu", "wT", "bx"):
