@@ -173,16 +173,25 @@ def update_dummies(grid, h, rho0, c0, p_b,
 
 
 @njit(inline="always", cache=True)
-def _gather_divergence(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, rho_a, u_a, v_a,
-                       x, y, vol, rho, u, v, delta_hc0, kgc):
+def _gather_divergence(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, eta2, rho_a, u_a, v_a,
+                       x, y, vol, rho, u, v, delta_hc0, kgc, lam_v, lam_c):
     """Add the continuity terms of particle a with its listed neighbours in one source
-    set to the 8 sums in ``acc``: drho/dt (all of it, or with ``kgc`` the
-    diffusion part only), and with ``kgc`` the uncorrected grad u, grad v and the
-    moment matrix of :mod:`.gradient_correction`."""
-    dr, g00, g01, g10, g11, mxx, mxy, myy = acc
+    set to the 11 sums in ``acc``: drho/dt (all of it, or with ``kgc`` the
+    diffusion part only), with ``kgc`` the uncorrected grad u, grad v and the
+    moment matrix of :mod:`.gradient_correction`, and the kernel sums of the
+    Laplacian factors (as :func:`_kernel_sums`) where ``lam_v``/``lam_c`` are given."""
+    dr, g00, g01, g10, g11, mxx, mxy, myy, sw, mv, mc = acc
     for j in range(cnt[a]):
         b, rx, ry, r2 = listed_pair(a, j, nbr, xa, ya, x, y, grid, ipx, ipy)
-        dwr = dw_over_r(r2, h)
+        if lam_v is not None or lam_c is not None:
+            wab, dwr = w_and_dw_over_r(r2, h)
+            sw += wab
+            if lam_v is not None:
+                mv += r2 * dwr
+            if lam_c is not None:
+                mc += r2 * r2 * dwr / (r2 + eta2)
+        else:
+            dwr = dw_over_r(r2, h)
         vb = vol[b]
         if kgc is None:
             dr += continuity_pair(rho_a, rho[b], vb, u_a - u[b], v_a - v[b], rx, ry, dwr, delta_hc0)
@@ -200,21 +209,30 @@ def _gather_divergence(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, rho_a, u_a, 
             mxx += m0
             mxy += m1
             myy += m2
-    return dr, g00, g01, g10, g11, mxx, mxy, myy
+    return dr, g00, g01, g10, g11, mxx, mxy, myy, sw, mv, mc
 
 
 @njit(parallel=True, cache=True, fastmath=True)
 def density_rate(grid, ipx, ipy, h, delta_hc0, x, y, vol, rho, u, v, nbr, cnt,
-                 wx, wy, wvol, wrho, wu, wv, wnbr, wcnt, drho, kgc):
+                 wx, wy, wvol, wrho, wu, wv, wnbr, wcnt, drho, kgc, lam_v, lam_c):
     """drho/dt of every fluid particle by the continuity equation (:mod:`.effects.continuity`),
-    over fluid and dummy neighbours; with ``kgc`` the divergence is kernel-gradient corrected."""
+    over fluid and dummy neighbours; with ``kgc`` the divergence is kernel-gradient corrected.
+    Where ``lam_v``/``lam_c`` are given it also sets the Laplacian factors, as
+    :func:`density_summation` does, so that a continuity step needs no summation pass."""
+    eta2 = ETA2 * h * h
+    w0 = w(0.0, h)
     for a in prange(x.size):
-        acc = _gather_divergence((0.0,) * 8, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, rho[a], u[a], v[a],
-                                 x, y, vol, rho, u, v, delta_hc0, kgc)
+        acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w0, 0.0, 0.0)
+        acc = _gather_divergence(acc, a, nbr, cnt, x[a], y[a], grid, ipx, ipy, h, eta2, rho[a], u[a], v[a],
+                                 x, y, vol, rho, u, v, delta_hc0, kgc, lam_v, lam_c)
         if wx is not None:
-            acc = _gather_divergence(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, rho[a], u[a], v[a],
-                                     wx, wy, wvol, wrho, wu, wv, delta_hc0, kgc)
-        dr, g00, g01, g10, g11, mxx, mxy, myy = acc
+            acc = _gather_divergence(acc, a, wnbr, wcnt, x[a], y[a], grid, ipx, ipy, h, eta2, rho[a], u[a], v[a],
+                                     wx, wy, wvol, wrho, wu, wv, delta_hc0, kgc, lam_v, lam_c)
+        dr, g00, g01, g10, g11, mxx, mxy, myy, sw, mv, mc = acc
+        if lam_v is not None:
+            lam_v[a] = laplacian_factor(sw, mv)
+        if lam_c is not None:
+            lam_c[a] = laplacian_factor(sw, mc)
         if kgc is not None:
             dudx, _ = corrected(g00, g01, mxx, mxy, myy)
             _, dvdy = corrected(g10, g11, mxx, mxy, myy)

@@ -157,11 +157,12 @@ class Simulation:
         f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
         if self.moving:
             self._sort_fluid(derived=False)
-            if self.summation or f.lam_v is not None or f.lam_c is not None:
+            continuity_step = f.drho is not None and dt > 0.0
+            if self.summation or ((f.lam_v is not None or f.lam_c is not None) and not continuity_step):
                 passes.density_summation(grid, *self.inv_periods, P.h, f.x, f.y, f.m, *self._neighbours(),
                                          f.rho if self.summation else None, f.lam_v, f.lam_c)
             passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
-            if f.drho is not None and dt > 0.0:
+            if continuity_step:
                 self._advance_continuity_density(dt)
         if w is not None:
             passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
@@ -171,11 +172,13 @@ class Simulation:
         self.rates()
 
     def _advance_continuity_density(self, dt: float) -> None:
+        """rho += dt drho/dt (continuity, with the Laplacian factors of these positions), then p and V."""
         f, w, P = self.fluid, self.walls, self.params
         wargs = (None,) * 8 if w is None else (w.x, w.y, w.vol, w.rho, w.u, w.v,
                                                self.wall_nbrs.nbr, self.wall_nbrs.cnt)
         passes.density_rate(self.grid.params, *self.inv_periods, P.h, P.delta_hc0, f.x, f.y, f.vol, f.rho,
-                            f.u, f.v, self.fluid_nbrs.nbr, self.fluid_nbrs.cnt, *wargs, f.drho, self.kgc)
+                            f.u, f.v, self.fluid_nbrs.nbr, self.fluid_nbrs.cnt, *wargs, f.drho, self.kgc,
+                            f.lam_v, f.lam_c)
         f.rho += dt * f.drho
         passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
 
