@@ -62,11 +62,12 @@ def test_result_does_not_depend_on_the_thread_count():
     if numba.config.NUMBA_NUM_THREADS < 2:
         import pytest
         pytest.skip("needs two cores")
-    sc = scene("poiseuille", "run.t_end=0.05")
-    one = run(sc, threads=1).fields
-    two = run(sc, threads=2).fields
-    for name in ("x", "y", "u", "v", "rho"):
-        assert np.array_equal(one[name], two[name]), name
+    for sc in (scene("poiseuille", "run.t_end=0.05"),                      # summation, walls
+               scene("taylor_green", "resolution=30", "run.t_end=0.05")):  # continuity, corrected, shifting
+        one = run(sc, threads=1).fields
+        two = run(sc, threads=2).fields
+        for name in ("x", "y", "u", "v", "rho"):
+            assert np.array_equal(one[name], two[name]), (sc["name"], name)
 
 
 def test_jit_cache_is_keyed_on_every_source_file(tmp_path, monkeypatch):
