@@ -35,17 +35,25 @@ from .shifting import shift_weight
 
 
 @njit(inline="always", cache=True)
+def _add_kernel_moments(s, mv, mc, r2, h, eta2, lam_v, lam_c):
+    """One pair's W, r^2 dW/dr / r (for ``lam_v``) and r^4 (dW/dr)/r/(r^2 + eta^2) (for ``lam_c``)
+    added to the sums (s, mv, mc); returns them with the pair's (dW/dr)/r."""
+    wab, dwr = w_and_dw_over_r(r2, h)
+    s += wab
+    if lam_v is not None:
+        mv += r2 * dwr
+    if lam_c is not None:
+        mc += r2 * r2 * dwr / (r2 + eta2)
+    return s, mv, mc, dwr
+
+
+@njit(inline="always", cache=True)
 def _kernel_sums(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, eta2, x, y, lam_v, lam_c):
     """Add sum W, sum r^2 dW/dr / r and sum r^4 (dW/dr)/r/(r^2 + eta^2) over the listed neighbours of a."""
     s, mv, mc = acc
     for k in range(cnt[a]):
         b, rx, ry, r2 = listed_pair(a, k, nbr, xa, ya, x, y, grid, ipx, ipy)
-        wab, dwr = w_and_dw_over_r(r2, h)
-        s += wab
-        if lam_v is not None:
-            mv += r2 * dwr
-        if lam_c is not None:
-            mc += r2 * r2 * dwr / (r2 + eta2)
+        s, mv, mc, _ = _add_kernel_moments(s, mv, mc, r2, h, eta2, lam_v, lam_c)
     return s, mv, mc
 
 
@@ -184,12 +192,7 @@ def _gather_divergence(acc, a, nbr, cnt, xa, ya, grid, ipx, ipy, h, eta2, rho_a,
     for j in range(cnt[a]):
         b, rx, ry, r2 = listed_pair(a, j, nbr, xa, ya, x, y, grid, ipx, ipy)
         if lam_v is not None or lam_c is not None:
-            wab, dwr = w_and_dw_over_r(r2, h)
-            sw += wab
-            if lam_v is not None:
-                mv += r2 * dwr
-            if lam_c is not None:
-                mc += r2 * r2 * dwr / (r2 + eta2)
+            sw, mv, mc, dwr = _add_kernel_moments(sw, mv, mc, r2, h, eta2, lam_v, lam_c)
         else:
             dwr = dw_over_r(r2, h)
         vb = vol[b]
