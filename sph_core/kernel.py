@@ -22,28 +22,6 @@ SUPPORT = 2.0
 
 
 @njit(inline="always", cache=True)
-def w(r2, h):
-    """W(r, h) from the squared distance r2 (zero outside r = 2h)."""
-    q = math.sqrt(r2) / h
-    if q >= 2.0:
-        return 0.0
-    s = 1.0 - 0.5 * q
-    s2 = s * s
-    return 7.0 / (4.0 * math.pi * h * h) * s2 * s2 * (2.0 * q + 1.0)
-
-
-@njit(inline="always", cache=True)
-def dw_over_r(r2, h):
-    """(dW/dr) / r from the squared distance r2 (<= 0; zero outside r = 2h)."""
-    q = math.sqrt(r2) / h
-    if q >= 2.0:
-        return 0.0
-    s = 1.0 - 0.5 * q
-    h2 = h * h
-    return -35.0 / (4.0 * math.pi * h2 * h2) * s * s * s
-
-
-@njit(inline="always", cache=True)
 def w_and_dw_over_r(r2, h):
     """(W, (dW/dr)/r) from one square root (zero outside r = 2h)."""
     q = math.sqrt(r2) / h
@@ -53,3 +31,15 @@ def w_and_dw_over_r(r2, h):
     s3 = s * s * s
     h2 = h * h
     return 7.0 / (4.0 * math.pi * h2) * s3 * s * (2.0 * q + 1.0), -35.0 / (4.0 * math.pi * h2 * h2) * s3
+
+
+@njit(inline="always", cache=True)
+def w(r2, h):
+    """W(r, h) from the squared distance r2 (zero outside r = 2h)."""
+    return w_and_dw_over_r(r2, h)[0]
+
+
+@njit(inline="always", cache=True)
+def dw_over_r(r2, h):
+    """(dW/dr) / r from the squared distance r2 (<= 0; zero outside r = 2h); inlined, the unused W is not computed."""
+    return w_and_dw_over_r(r2, h)[1]
