@@ -98,10 +98,35 @@ def counting_sort(cells, ncell):
     return order, start
 
 
-def sort_by_cell(x, y, grid: CellGrid):
-    """Permutation putting points in cell order, and ``cell_start`` (length ncell + 1)."""
+@njit(cache=True)
+def order_within_cells(order, start, key):
+    """Sort each cell's slice of ``order`` by ``key`` (insertion sort: the slices are
+    short and, from one step to the next, nearly sorted already)."""
+    for c in range(start.size - 1):
+        lo = start[c]
+        for i in range(lo + 1, start[c + 1]):
+            o = order[i]
+            k = key[o]
+            j = i - 1
+            while j >= lo and key[order[j]] > k:
+                order[j + 1] = order[j]
+                j -= 1
+            order[j + 1] = o
+
+
+def sort_by_cell(x, y, grid: CellGrid, key=None):
+    """Permutation putting points in cell order, and ``cell_start`` (length ncell + 1).
+
+    With ``key`` (the particle ids) the points of a cell are in key order, so
+    the order, and with it every pair sum, depends only on the positions and
+    not on the order the points came in: a run resumed from a checkpoint (saved
+    in id order) continues bit for bit.
+    """
     cells = cell_index(x, y, grid.params)
-    return counting_sort(cells, grid.nx * grid.ny)
+    order, start = counting_sort(cells, grid.nx * grid.ny)
+    if key is not None:
+        order_within_cells(order, start, key)
+    return order, start
 
 
 @njit(inline="always", cache=True)
@@ -112,31 +137,26 @@ def neighbour_cell(ix, iy, dx, dy, grid):
     position is ``x_b + sx, y_b + sy``.
     """
     x0, y0, cx, cy, nx, ny, px, py = grid
-    jx = ix + dx
-    jy = iy + dy
-    sx = 0.0
-    sy = 0.0
-    if jx < 0:
-        if px == 0.0:
-            return -1, 0.0, 0.0
-        jx += nx
-        sx = -px
-    elif jx >= nx:
-        if px == 0.0:
-            return -1, 0.0, 0.0
-        jx -= nx
-        sx = px
-    if jy < 0:
-        if py == 0.0:
-            return -1, 0.0, 0.0
-        jy += ny
-        sy = -py
-    elif jy >= ny:
-        if py == 0.0:
-            return -1, 0.0, 0.0
-        jy -= ny
-        sy = py
+    jx, sx = _wrap_axis(ix + dx, nx, px)
+    jy, sy = _wrap_axis(iy + dy, ny, py)
+    if jx < 0 or jy < 0:
+        return -1, 0.0, 0.0
     return jy * nx + jx, sx, sy
+
+
+@njit(inline="always", cache=True)
+def _wrap_axis(j, n, period):
+    """Cell index j on an axis of n cells wrapped into range, and the shift of its points
+    (-1 when j lies outside a bounded axis, ``period == 0``)."""
+    if j < 0:
+        if period == 0.0:
+            return -1, 0.0
+        return j + n, -period
+    if j >= n:
+        if period == 0.0:
+            return -1, 0.0
+        return j - n, period
+    return j, 0.0
 
 
 @njit(inline="always", cache=True)

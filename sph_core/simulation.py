@@ -121,7 +121,7 @@ class Simulation:
         """Reorder the fluid by cell and rebuild the neighbour lists; ``derived=False``
         skips the fields the next evaluation recomputes."""
         f, radius = self.fluid, SUPPORT * self.params.h
-        order, self.start = sort_by_cell(f.x, f.y, self.grid)
+        order, self.start = sort_by_cell(f.x, f.y, self.grid, f.pid)
         f.permute(order, derived)
         self.fluid_nbrs.build(self.grid, radius, f.x, f.y, self.start, f.x, f.y, self.start, True)
         if self.walls is not None:

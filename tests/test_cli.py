@@ -58,12 +58,15 @@ def test_missing_scene_file_and_unimplemented_effect_exit_2(tmp_path):
     assert proc.returncode == 2 and "'variable_properties' is not implemented in the SPH core" in proc.stderr
 
 
-def test_resume_from_checkpoint_gives_the_uninterrupted_result(tmp_path):
-    """A run stopped at t = 0.5 t_end and resumed ends where the uninterrupted run ends."""
+@pytest.mark.parametrize("name, resolution", [("poiseuille", 40), ("taylor_green", 30)])
+def test_resume_from_checkpoint_gives_the_uninterrupted_result(tmp_path, name, resolution):
+    """A run stopped at t = 0.5 t_end and resumed ends where the uninterrupted run ends, bit for bit
+    (summation density with walls; continuity density, corrected gradients and shifting)."""
     from sph_core import run
     from sphv_common.scene import load_scene
 
-    scene = load_scene(SCENES / "poiseuille.toml", ["resolution=40", "run.t_end=0.2", "run.checkpoint_every=0.1"])
+    scene = load_scene(SCENES / f"{name}.toml", [f"resolution={resolution}", "run.t_end=0.2",
+                                                   "run.checkpoint_every=0.1"])
     whole = run(scene, threads=1)
     half = dict(scene, run=dict(scene["run"], t_end=0.1))
     run(half, out_dir=tmp_path, threads=1)                   # leaves checkpoint.npz at t = 0.1
@@ -74,5 +77,5 @@ def test_resume_from_checkpoint_gives_the_uninterrupted_result(tmp_path):
     resumed = run(scene, out_dir=tmp_path, threads=1)
     assert resumed.result["resumed_from_t"] == pytest.approx(0.1)
     assert resumed.result["steps"] == whole.result["steps"]
-    np.testing.assert_allclose(resumed.fields["u"], whole.fields["u"], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(resumed.fields["y"], whole.fields["y"], rtol=0, atol=1e-12)
+    for name in ("x", "y", "u", "v", "rho"):
+        assert np.array_equal(resumed.fields[name], whole.fields[name]), name   # bit for bit
