@@ -24,7 +24,7 @@ def test_hydrostatic_box_stays_at_rest():
 def test_taylor_green_decay_at_50():
     """Goal 2 % at 50 per side (issue #2); measured 0.78 %, the mode amplitude
     (``mode_amplitude_rel_error``) 0.73 %. The 100-per-side goal (1 %) is a gate
-    of ``sphv verify`` (measured 0.39 %)."""
+    of ``sphv verify`` (measured 0.42 %)."""
     resolution, goal = 50, 0.02
     result, _ = run_case("taylor_green", f"resolution={resolution}")
     m = result["metrics"]
