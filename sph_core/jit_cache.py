@@ -21,8 +21,9 @@ PACKAGE = Path(__file__).resolve().parent
 
 
 def source_digest() -> str:
-    """SHA-256 (first 16 hex digits) of the package's Python sources, path and content."""
-    h = hashlib.sha256()
+    """SHA-256 (first 16 hex digits) of the package's Python sources, path and content, and of the
+    ``SPHV_FASTMATH`` setting (:mod:`.fastmath`), which changes the compiled code too."""
+    h = hashlib.sha256(f"SPHV_FASTMATH={os.environ.get('SPHV_FASTMATH', '')}".encode())
     for path in sorted(PACKAGE.rglob("*.py")):
         h.update(path.relative_to(PACKAGE).as_posix().encode())
         h.update(path.read_bytes())

@@ -43,3 +43,14 @@ def w(r2, h):
 def dw_over_r(r2, h):
     """(dW/dr) / r from the squared distance r2 (<= 0; zero outside r = 2h); inlined, the unused W is not computed."""
     return w_and_dw_over_r(r2, h)[1]
+
+
+def _kernel_sum_term():
+    from .assembly import Term
+    return Term("kernel sum", "density", "sigma_a = sum_b W_ab (self included)", acc={"s": "w(0.0, ha)"},
+                pair={"fluid": "s += wab", "walls": "s += wab"}, wab=True)
+
+
+KERNEL_SUM = _kernel_sum_term()
+"""sigma_a = sum_b W_ab over fluid and walls, self included: the number density that
+summation density and the Laplacian factors share (declared once, so a pass holds it once)."""

@@ -31,3 +31,24 @@ def laplacian_factor(kernel_sum, second_moment):
     if second_moment == 0.0:
         return 1.0
     return -2.0 * kernel_sum / second_moment
+
+
+def terms(cfg, stage):
+    """The Laplacian factors as terms of the kernel-sum (``density``) or ``density_rate`` pass."""
+    from dataclasses import replace
+
+    from .assembly import Term
+    from .kernel import KERNEL_SUM
+    out = []
+    if cfg.renorm_viscosity:
+        out.append(Term("Laplacian factor, viscosity", stage, "lambda_a = -2 sigma_a / sum_b r^2 (dW/dr)/r",
+                        acc={"mv": "0.0"}, pair={"fluid": "mv += r2 * dwr", "walls": "mv += r2 * dwr"},
+                        finish="t_lam_v[a] = laplacian_factor(s, mv)",
+                        imports={"sph_core.laplacian": "laplacian_factor"}))
+    if cfg.renorm_conduction:
+        pair = "mc += r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
+        out.append(Term("Laplacian factor, conduction", stage, "lambda_a = -2 sigma_a / sum_b r^2 F_ab",
+                        acc={"mc": "0.0"}, pair={"fluid": pair, "walls": pair},
+                        finish="t_lam_c[a] = laplacian_factor(s, mc)",
+                        imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
+    return [replace(KERNEL_SUM, stage=stage)] + out if out else []

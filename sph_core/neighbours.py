@@ -24,6 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
+from .fastmath import FASTMATH
+
 
 @dataclass(frozen=True)
 class CellGrid:
@@ -190,9 +192,11 @@ def inverse_periods(grid: "CellGrid") -> tuple[float, float]:
             1.0 / grid.period_y if grid.period_y > 0.0 else 0.0)
 
 
-@njit(parallel=True, cache=True, fastmath=True)
-def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, nbr, cnt):
-    """Indices of the source points closer than sqrt(radius2) to every point of (x, y).
+@njit(parallel=True, cache=True, fastmath=FASTMATH)
+def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, h, src_h, out):
+    """Indices of the source points closer than sqrt(radius2) to every point of (x, y),
+    or, with per-particle smoothing lengths ``h``, ``src_h``, closer than the pair
+    support h_a + h_b = 2 h_ab; ``out = (nbr, cnt)``.
 
     Both sets are sorted by cell (``start``, ``src_start``). Each row of cells is
     one parallel task; for each cell the sources of its 3 x 3 block are copied,
@@ -203,6 +207,7 @@ def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, n
     point is not its own neighbour. A count above the row length means that row
     overflowed (the caller grows the rows and rebuilds).
     """
+    nbr, cnt = out
     nx = grid[4]
     ny = grid[5]
     width = nbr.shape[1]
@@ -214,6 +219,7 @@ def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, n
         bx = np.empty(size)
         by = np.empty(size)
         bi = np.empty(size, dtype=np.int32)
+        bh = np.empty(size if h is not None else 0)
         found = np.empty(size, dtype=np.int32)
         for ix in range(nx):
             home = iy * nx + ix
@@ -229,17 +235,28 @@ def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, n
                         bx[m] = src_x[b] + sx
                         by[m] = src_y[b] + sy
                         bi[m] = b
+                        if h is not None:
+                            bh[m] = src_h[b]
                         m += 1
             for a in range(start[home], start[home + 1]):
                 xa = x[a]
                 ya = y[a]
                 me = a if self_set else -1
                 k = 0
-                for j in range(m):
-                    rx = xa - bx[j]
-                    ry = ya - by[j]
-                    found[k] = bi[j]
-                    k += (rx * rx + ry * ry < radius2) & (bi[j] != me)
+                if h is None:
+                    for j in range(m):
+                        rx = xa - bx[j]
+                        ry = ya - by[j]
+                        found[k] = bi[j]
+                        k += (rx * rx + ry * ry < radius2) & (bi[j] != me)
+                else:
+                    ha = h[a]
+                    for j in range(m):
+                        rx = xa - bx[j]
+                        ry = ya - by[j]
+                        reach = ha + bh[j]
+                        found[k] = bi[j]
+                        k += (rx * rx + ry * ry < reach * reach) & (bi[j] != me)
                 cnt[a] = k
                 for j in range(min(k, width)):
                     nbr[a, j] = found[j]
@@ -257,13 +274,19 @@ class NeighbourLists:
         self.nbr = np.empty((n, max(int(capacity), 1)), dtype=np.int32)
         self.cnt = np.zeros(n, dtype=np.int32)
 
-    def build(self, grid: "CellGrid", radius: float, x, y, start, src_x, src_y, src_start, self_set: bool) -> None:
-        """Rebuild the lists of the cell-sorted points (x, y) against the cell-sorted sources."""
+    def build(self, grid: "CellGrid", radius: float, targets, sources, self_set: bool) -> None:
+        """Rebuild the lists of the cell-sorted points against the cell-sorted sources.
+
+        ``targets`` and ``sources`` are ``(x, y, cell_start, h)``, ``h`` the
+        per-particle smoothing lengths or None (then every pair reaches ``radius``).
+        """
+        x, y, start, h = targets
+        src_x, src_y, src_start, src_h = sources
         if self.cnt.size != x.size:
             self.__init__(x.size, self.nbr.shape[1])
         while True:
             _fill_lists(grid.params, radius * radius, x, y, start, src_x, src_y, src_start, self_set,
-                        self.nbr, self.cnt)
+                        h, src_h, (self.nbr, self.cnt))
             most = int(self.cnt.max()) if self.cnt.size else 0
             if most <= self.nbr.shape[1]:
                 return

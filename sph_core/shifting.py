@@ -53,3 +53,36 @@ def apply_shift(scale, h, x, y, u, v, T, rho, gc, gu, gv, gT, grho):
             T[a] += dx * gT[a, 0] + dy * gT[a, 1]
         if rho is not None:
             rho[a] += dx * grho[a, 0] + dy * grho[a, 1]
+
+
+def terms(cfg):
+    """The shifting gradients gathered in the rates pass (``numerics.shifting = "fickian"``)."""
+    from .assembly import Term
+    if not cfg.shifting:
+        return []
+    pair = """
+gsx = s_vol[b] * rx * dwr
+gsy = s_vol[b] * ry * dwr
+sw = shift_weight(wab, prm_inv_w_dx)
+c0x += sw * gsx
+c0y += sw * gsy
+du = s_u[b] - d_u
+dv = s_v[b] - d_v
+g00 += du * gsx
+g01 += du * gsy
+g10 += dv * gsx
+g11 += dv * gsy
+"""
+    acc = ["c0x", "c0y", "g00", "g01", "g10", "g11"]
+    finish = "t_gc[a, 0] = c0x\nt_gc[a, 1] = c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
+    if cfg.thermal:
+        pair += "dtt = s_T[b] - d_T\ng20 += dtt * gsx\ng21 += dtt * gsy\n"
+        acc += ["g20", "g21"]
+        finish += "t_gT[a, 0] = g20\nt_gT[a, 1] = g21\n"
+    if not cfg.summation:
+        pair += "drr = s_rho[b] - d_rho\ng30 += drr * gsx\ng31 += drr * gsy\n"
+        acc += ["g30", "g31"]
+        finish += "t_grho[a, 0] = g30\nt_grho[a, 1] = g31\n"
+    return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, T, rho",
+                 acc={k: "0.0" for k in acc}, pair={"fluid": pair, "walls": pair}, finish=finish,
+                 imports={"sph_core.shifting": "shift_weight"}, wab=True)]

@@ -1,28 +1,59 @@
-"""A simulation assembled from a scene: the arrays its effects need and one force evaluation.
+"""A simulation assembled from a scene: the arrays its effects need and the evaluation pipeline.
 
-:class:`Simulation` holds the state and the neighbour grid; :meth:`evaluate`
-runs the compiled passes of :mod:`.passes` with ``None`` for every field of an
-effect the scene does not list, so Numba compiles (and caches) a pass
-specialised to exactly the scene's effects.
+:class:`Simulation` allocates exactly the fields of the scene's effects (a
+field of an absent effect stays ``None``), compiles the passes the registry
+(:mod:`.registry`) assembles for them (:mod:`.assembly`), and runs one force
+evaluation as an explicit pipeline of stages (:data:`STAGES`):
+
+1. ``neighbours``: sort the fluid by cell, rebuild the neighbour lists
+   (fluid-fluid, fluid-wall, dummy-fluid, mirror-point-fluid);
+2. ``density``: summation density (or, at t = 0 of a continuity scene, the
+   Laplacian factors alone) in the kernel-sum pass;
+3. ``equation of state``: p and V = m / rho; with continuity density the
+   density-rate pass first advances rho over the step (:mod:`.integrator`);
+4. ``walls``: dummy pressure (a pass over the dummies) and the ghost values,
+   each the moving-least-squares fit of :mod:`.probe` at the dummy's mirror
+   point, mirrored by the rule of its wall (:mod:`.effects.walls`);
+5. ``rates``: forces, heat and the shifting gradients in one pass;
+6. ``diagnostics``: outside the hot loop (:mod:`.diagnostics`), every N steps.
 """
 from __future__ import annotations
 
 import math
+from operator import attrgetter
+from types import SimpleNamespace
 
 import numpy as np
 
 from sphv_common.errors import SceneError
 from sphv_common.schema import SIDES
 
-from . import passes
+from .assembly import compile_pass
 from .effects.body_force import uniform_body_force
+from .effects.pressure import equation_of_state
+from .effects.walls import ghost_rules
 from .geometry import build_layout
 from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
 from .kernel import SUPPORT, w
 from .neighbours import CellGrid, NeighbourLists, inverse_periods, sort_by_cell, wrap_into_box
 from .parameters import derive
+from .probe import mls_fit
+from .registry import Config, initial_spec, laplacian_spec, pass_specs
 from .shifting import apply_shift
 from .state import Fluid, Walls
+
+STAGES = ("neighbours", "density", "equation of state", "walls", "rates", "diagnostics")
+
+
+def _path(arg: str) -> str:
+    """The attribute path of :class:`Simulation` that a generated pass's argument binds to."""
+    fixed = {"grid": "grid_params", "ipx": "ipx", "ipy": "ipy", "h": "params.h"}
+    if arg in fixed:
+        return fixed[arg]
+    role, name = arg.split("_", 1)
+    owner = {"prm": "prm", "f": "fluid", "w": "walls", "fl": "fluid_nbrs", "wl": "wall_nbrs",
+             "dl": "dummy_nbrs"}[role]
+    return f"{owner}.{name}"
 
 
 class Simulation:
@@ -32,74 +63,100 @@ class Simulation:
         self.scene = scene
         self.params = P = derive(scene)
         eff = set(scene["effects"])
-        self.moving = "pressure" in eff
-        self.thermal = "conduction" in eff
-        self.summation = scene["numerics"]["density"] == "summation"
-        # a flag the rates pass is compiled on: None prunes the corrected-gradient branch
-        self.kgc = 1.0 if scene["numerics"]["pressure_gradient"] == "corrected" and self.moving else None
         self.t = 0.0
         self.step_count = 0
-
         lay = build_layout(scene, P.h)
         self.layout = lay
+        self.cfg = cfg = Config.of(scene, lay.wall_x.size > 0)
+        self.moving, self.thermal, self.summation = cfg.moving, cfg.thermal, cfg.summation
         try:
             self.grid = CellGrid.covering(lay.lo, lay.hi, SUPPORT * P.h, lay.periodic)
         except ValueError as err:
             raise SceneError("resolution", str(err)) from None
-        self.inv_periods = inverse_periods(self.grid)
-        n = lay.x.size
-        fluid = Fluid(x=lay.x, y=lay.y, m=np.ones(n), rho=np.full(n, P.rho0), pid=np.arange(n))
-        if self.moving:
-            fluid.u, fluid.v = initial_velocity(scene, fluid.x, fluid.y)
-            fluid.p = np.zeros(n)
-            fluid.ax, fluid.ay = np.zeros(n), np.zeros(n)
-            if "body_force" in eff:
-                fluid.bx, fluid.by = uniform_body_force(n, P.g)
-            if not self.summation:
-                fluid.drho = np.zeros(n)
-            if scene["numerics"]["shifting"] == "fickian":
-                fluid.gc, fluid.gu, fluid.gv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
-                if not self.summation:
-                    fluid.grho = np.zeros((n, 2))
-        if self.thermal:
-            fluid.T = initial_temperature(scene, n)
-            fluid.k = np.full(n, P.k)
-            fluid.dT = np.zeros(n)
-            if fluid.gc is not None:
-                fluid.gT = np.zeros((n, 2))
-        self.inv_w_dx = 1.0 / w(P.dx * P.dx, P.h)
-        if scene["numerics"]["laplacian"] == "renormalised":
-            if P.eta is not None:
-                fluid.lam_v = np.ones(n)
-            if self.thermal:
-                fluid.lam_c = np.ones(n)
-        self.fluid = fluid
-        self.walls = self._build_walls(lay, eff) if lay.wall_x.size else None
+        self.grid_params = self.grid.params
+        self.ipx, self.ipy = inverse_periods(self.grid)
+        self.fluid = self._build_fluid(lay, eff)
+        self.walls = self._build_walls(lay, eff) if cfg.walls else None
+        self.prm = SimpleNamespace(eta=P.eta, delta_hc0=P.delta_hc0, inv_w_dx=1.0 / w(P.dx * P.dx, P.h),
+                                   p_b=P.p_b, rho0=P.rho0, c0=P.c0)
         # room for twice the neighbours of a square lattice (rows grow if ever short)
-        capacity = int(2.0 * math.pi * (SUPPORT * P.h / P.dx) ** 2) + 8
+        n, capacity = self.fluid.n, int(2.0 * math.pi * (SUPPORT * P.h / P.dx) ** 2) + 8
         self.fluid_nbrs = NeighbourLists(n, capacity)
-        self.wall_nbrs = NeighbourLists(n, capacity) if self.walls is not None else None
+        self.wall_nbrs = self.dummy_nbrs = self.mirror_nbrs = None
+        if self.walls is not None:
+            nw = self.walls.n
+            self.wall_nbrs = NeighbourLists(n, capacity)
+            self.dummy_nbrs = NeighbourLists(nw, capacity)
+            self.mirror_nbrs = NeighbourLists(nw, capacity)
+        self.specs = pass_specs(cfg)
+        if not self.moving:
+            self.specs.pop("density", None)
+        lap = laplacian_spec(cfg) if not cfg.summation and cfg.moving else None
+        if lap is not None:
+            self.specs["laplacian_factors"] = lap
+        self.specs["initial"] = initial_spec(cfg)
+        self.passes = {}
+        for name, spec in self.specs.items():
+            fn, args, source = compile_pass(spec)
+            self.passes[name] = (fn, args, attrgetter(*map(_path, args)), source)
         self._sort_walls()
         self._sort_fluid()
+        self._check_bindings()
         self._initial_density(scene)
         self.evaluate()
 
     # -- set-up -----------------------------------------------------------
+    def _build_fluid(self, lay, eff) -> Fluid:
+        P, cfg, num = self.params, self.cfg, self.scene["numerics"]
+        n = lay.x.size
+        f = Fluid(x=lay.x, y=lay.y, m=np.ones(n), rho=np.full(n, P.rho0), pid=np.arange(n))
+        f.vol = f.m / f.rho
+        if cfg.per_particle_h:
+            f.h = np.full(n, P.h)
+        if cfg.moving:
+            f.u, f.v = initial_velocity(self.scene, f.x, f.y)
+            f.p = np.zeros(n)
+            f.ax, f.ay = np.zeros(n), np.zeros(n)
+            if cfg.body:
+                f.bx, f.by = uniform_body_force(n, P.g)
+            if not cfg.summation:
+                f.drho = np.zeros(n)
+            if cfg.shifting:
+                f.gc, f.gu, f.gv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
+                if not cfg.summation:
+                    f.grho = np.zeros((n, 2))
+        if cfg.thermal:
+            f.T = initial_temperature(self.scene, n)
+            f.k = np.full(n, P.k)
+            f.dT = np.zeros(n)
+            if f.gc is not None:
+                f.gT = np.zeros((n, 2))
+        if num["laplacian"] == "renormalised":
+            if cfg.renorm_viscosity:
+                f.lam_v = np.ones(n)
+            if cfg.renorm_conduction:
+                f.lam_c = np.ones(n)
+        return f
+
     def _build_walls(self, lay, eff) -> Walls:
-        P, dom = self.params, self.scene["domain"]
+        P, dom, cfg = self.params, self.scene["domain"], self.cfg
         nw = lay.wall_x.size
         side = lay.wall_side
         walls = Walls(x=lay.wall_x, y=lay.wall_y, m=np.full(nw, P.rho0 * P.dx * P.dx),
                       rho=np.full(nw, P.rho0), side=side, vol=np.full(nw, P.dx * P.dx))
         walls.mx, walls.my = lay.mirror_x, lay.mirror_y
+        if cfg.per_particle_h:
+            walls.h = np.full(nw, P.h)
         per_side = lambda key, fill=0.0: np.array(
             [dom[s][key] if dom[s][key] is not None else fill for s in SIDES])[side]
-        if self.moving:
+        if cfg.moving:
             walls.p = np.full(nw, P.p_b)
             walls.u_wall = np.array([dom[s]["velocity"][0] for s in SIDES])[side]
             walls.v_wall = np.array([dom[s]["velocity"][1] for s in SIDES])[side]
             walls.u, walls.v = walls.u_wall.copy(), walls.v_wall.copy()
-        if self.thermal:
+            if not cfg.summation:
+                walls.ud, walls.vd = walls.u_wall.copy(), walls.v_wall.copy()
+        if cfg.thermal:
             for s in SIDES:
                 if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "none":
                     raise SceneError(f"domain.{s}.thermal", "a scene with conduction needs 'fixed' or 'adiabatic' walls")
@@ -111,40 +168,66 @@ class Simulation:
         return walls
 
     def _sort_walls(self):
+        """Walls are fixed: sorted by cell once, their mirror points too (each dummy keeps its mirror's rank)."""
+        self.wall_start = None
         if self.walls is None:
-            self.wall_start = None
             return
-        order, self.wall_start = sort_by_cell(self.walls.x, self.walls.y, self.grid)
-        self.walls.permute(order)
+        w = self.walls
+        order, self.wall_start = sort_by_cell(w.x, w.y, self.grid)
+        w.permute(order)
+        morder, mstart = sort_by_cell(w.mx, w.my, self.grid)
+        w.rank = np.empty(w.n, dtype=np.int64)
+        w.rank[morder] = np.arange(w.n)
+        self.mirror_points = (w.mx[morder], w.my[morder], mstart, None)
+        fit_fields, self.ghosts = ghost_rules(w, self.cfg, self.scene)
+        self.fit_fields = list(fit_fields)
+        self.ghost_fallback = np.array([fit_fields[k] for k in self.fit_fields]).reshape(len(fit_fields), -1)[:, morder]
 
     def _sort_fluid(self, derived: bool = True):
         """Reorder the fluid by cell and rebuild the neighbour lists; ``derived=False``
         skips the fields the next evaluation recomputes."""
-        f, radius = self.fluid, SUPPORT * self.params.h
+        f, radius = self.fluid, SUPPORT * self.h_max()
         order, self.start = sort_by_cell(f.x, f.y, self.grid, f.pid)
         f.permute(order, derived)
-        self.fluid_nbrs.build(self.grid, radius, f.x, f.y, self.start, f.x, f.y, self.start, True)
+        fluid_set = (f.x, f.y, self.start, f.h)
+        self.fluid_nbrs.build(self.grid, radius, fluid_set, fluid_set, True)
         if self.walls is not None:
-            self.wall_nbrs.build(self.grid, radius, f.x, f.y, self.start, self.walls.x, self.walls.y,
-                                self.wall_start, False)
+            w = self.walls
+            wall_set = (w.x, w.y, self.wall_start, w.h)
+            self.wall_nbrs.build(self.grid, radius, fluid_set, wall_set, False)
+            if "walls" in self.passes:
+                self.dummy_nbrs.build(self.grid, radius, wall_set, fluid_set, False)
+            if self.ghosts:
+                self.mirror_nbrs.build(self.grid, radius, self.mirror_points, fluid_set, False)
+
+    def h_max(self) -> float:
+        """The largest smoothing length (cells and wall layers are sized from it)."""
+        return self.params.h if self.fluid.h is None else float(self.fluid.h.max())
+
+    def _check_bindings(self) -> None:
+        """Every argument of every compiled pass exists in this simulation (a missing one is a bug in a term)."""
+        for name, (_, args, getter, _) in self.passes.items():
+            for arg, value in zip(args, getter(self)):
+                if value is None and name != "initial":
+                    raise RuntimeError(f"pass {name!r} needs {arg!r}, which this scene does not allocate")
+
+    def _call(self, name: str, **override) -> None:
+        fn, args, getter, _ = self.passes[name]
+        values = getter(self)
+        if override:
+            values = [override.get(a, v) for a, v in zip(args, values)]
+        fn(*values)
 
     def _initial_density(self, scene):
         """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""
         f, P = self.fluid, self.params
         kernel_sum = np.empty(f.n)
-        passes.density_summation(self.grid.params, *self.inv_periods, P.h, f.x, f.y, np.ones(f.n),
-                                 *self._neighbours(), kernel_sum, f.lam_v, f.lam_c)
+        self._call("initial", f_m=np.ones(f.n), f_rho=kernel_sum)
         p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g) if self.moving else np.zeros(f.n)
         rho_target = P.rho0 + p0 / (P.c0 * P.c0)
         f.m = masses_for_density(rho_target, kernel_sum)
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
-
-    def _neighbours(self):
-        """(fluid list, its counts, wall x, wall y, wall list, its counts) for the density pass."""
-        fl, w = self.fluid_nbrs, self.walls
-        walls = (None,) * 4 if w is None else (w.x, w.y, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
-        return (fl.nbr, fl.cnt, *walls)
 
     # -- one force evaluation ------------------------------------------------
     def evaluate(self, dt: float = 0.0) -> None:
@@ -154,46 +237,41 @@ class Simulation:
         drifted, rho += dt drho/dt, drho/dt taken at the new positions with the
         half-step velocities (see :mod:`.integrator`).
         """
-        f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
+        f, P = self.fluid, self.params
         if self.moving:
             self._sort_fluid(derived=False)
             continuity_step = f.drho is not None and dt > 0.0
-            if self.summation or ((f.lam_v is not None or f.lam_c is not None) and not continuity_step):
-                passes.density_summation(grid, *self.inv_periods, P.h, f.x, f.y, f.m, *self._neighbours(),
-                                         f.rho if self.summation else None, f.lam_v, f.lam_c)
-            passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
+            if self.summation:
+                self._call("density")
+            elif "laplacian_factors" in self.passes and not continuity_step:
+                self._call("laplacian_factors")
+            equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
             if continuity_step:
-                self._advance_continuity_density(dt)
-        if w is not None:
-            passes.update_dummies(grid, P.h, P.rho0, P.c0, P.p_b,
-                                  f.x, f.y, f.rho, f.p, f.u, f.v, f.T, f.bx, f.by, self.start,
-                                  w.x, w.y, w.m, w.mx, w.my, w.u_wall, w.v_wall, w.T_wall,
-                                  w.p, w.rho, w.vol, w.u, w.v, w.T)
+                self._call("density_rate")
+                f.rho += dt * f.drho
+                equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
+        if self.walls is not None:
+            self.wall_condition()
         self.rates()
 
-    def _advance_continuity_density(self, dt: float) -> None:
-        """rho += dt drho/dt (continuity, with the Laplacian factors of these positions), then p and V."""
-        f, w, P = self.fluid, self.walls, self.params
-        wargs = (None,) * 8 if w is None else (w.x, w.y, w.vol, w.rho, w.u, w.v,
-                                               self.wall_nbrs.nbr, self.wall_nbrs.cnt)
-        passes.density_rate(self.grid.params, *self.inv_periods, P.h, P.delta_hc0, f.x, f.y, f.vol, f.rho,
-                            f.u, f.v, self.fluid_nbrs.nbr, self.fluid_nbrs.cnt, *wargs, f.drho, self.kgc,
-                            f.lam_v, f.lam_c)
-        f.rho += dt * f.drho
-        passes.equation_of_state(f.rho, f.m, P.rho0, P.c0, P.p_b, f.p, f.vol)
+    def wall_condition(self) -> None:
+        """Dummy pressure, density and volume, then every ghost value (:mod:`.effects.walls`)."""
+        if "walls" in self.passes:
+            self._call("walls")
+        if not self.ghosts:
+            return
+        f, w = self.fluid, self.walls
+        fields = np.stack([getattr(f, name) for name in self.fit_fields])
+        fit = np.empty((len(self.fit_fields), w.n))
+        mx, my, _, _ = self.mirror_points
+        mls_fit(mx, my, self.mirror_nbrs.nbr, self.mirror_nbrs.cnt, f.x, f.y, f.h, fields, self.ghost_fallback,
+                (self.grid_params, self.ipx, self.ipy, self.params.h), fit)
+        for name, src, offset, sign in self.ghosts:
+            getattr(w, name)[:] = offset + sign * fit[self.fit_fields.index(src), w.rank]
 
     def rates(self) -> None:
         """The rates pass alone, from the current density, pressure and wall values."""
-        f, w, P, grid = self.fluid, self.walls, self.params, self.grid.params
-        if w is not None:
-            wargs = (w.x, w.y, w.vol, w.rho, w.p, w.u, w.v, w.T, w.k, self.wall_nbrs.nbr, self.wall_nbrs.cnt)
-        else:
-            wargs = (None,) * 11
-        passes.fluid_rates(grid, *self.inv_periods, P.h, P.eta,
-                           f.x, f.y, f.m, f.vol, f.rho, f.p, f.u, f.v, f.T, f.k, f.bx, f.by,
-                           self.fluid_nbrs.nbr, self.fluid_nbrs.cnt,
-                           *wargs, f.ax, f.ay, f.dT,
-                           self.inv_w_dx, f.gc, f.gu, f.gv, f.gT, f.grho, f.lam_v, f.lam_c, self.kgc)
+        self._call("rates")
 
     def shift(self, dt: float) -> None:
         """Particle shifting after a step (:mod:`.shifting`), when the scene asks for it."""
@@ -212,7 +290,21 @@ class Simulation:
         if px or py:
             wrap_into_box(self.fluid.x, self.fluid.y, lx if px else 0.0, ly if py else 0.0)
 
+    # -- state in and out ------------------------------------------------------
     def in_original_order(self) -> dict[str, np.ndarray]:
         """Every existing fluid field, reordered by particle id."""
         order = np.argsort(self.fluid.pid, kind="stable")
         return {k: v[order] for k, v in self.fluid.arrays().items()}
+
+    def explain(self) -> str:
+        """The stages of one evaluation and the terms compiled into each pass."""
+        lines = [f"scene {self.scene['name']}: effects {', '.join(self.scene['effects'])}",
+                 "stages: " + " -> ".join(STAGES)]
+        for name, spec in self.specs.items():
+            srcs = ", ".join(f"{kind} ({lists} lists)" for kind, lists in spec.sources)
+            lines.append(f"pass {name}: over the {spec.target}, gathering from {srcs}")
+            lines += [f"  - {t.name}: {t.doc}" for t in spec.terms]
+        if self.walls is not None and self.ghosts:
+            lines.append("ghost values (MLS at mirror points): " + ", ".join(
+                f"{name} from fluid {src}" for name, src, _, _ in self.ghosts))
+        return "\n".join(lines)

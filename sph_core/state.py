@@ -57,6 +57,7 @@ class Fluid(_ParticleArrays):
     gv: np.ndarray | None = None
     gT: np.ndarray | None = None
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
+    h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
 
 
 @dataclass
@@ -79,3 +80,7 @@ class Walls(_ParticleArrays):
     T: np.ndarray | None = None        # ghost temperature (thermal scenes)
     k: np.ndarray | None = None        # conductivity (0 on adiabatic walls)
     T_wall: np.ndarray | None = None   # held temperature (fixed-temperature walls)
+    ud: np.ndarray | None = None       # ghost velocity seen by the divergence (continuity density)
+    vd: np.ndarray | None = None
+    h: np.ndarray | None = None        # per-particle smoothing length
+    rank: np.ndarray | None = None     # index of the dummy's mirror point in the cell-sorted mirror set

@@ -120,6 +120,9 @@ RUN_SECTION = {
 NUMERICS_SECTION = {
     "kernel": Field("str", "wendland_c2", "smoothing kernel", choices=("wendland_c2",)),
     "h_over_dx": Field("float", 1.3, "smoothing length over particle spacing", minimum=0.5, maximum=3.0),
+    "smoothing_length": Field("str", "uniform", "one h for all particles, or an h per particle "
+                              "(sph_core.assembly; the law that sets it comes with the non-Boussinesq effect)",
+                              choices=("uniform", "per_particle")),
     "c0_factor": Field("float", 10.0, "c0 = c0_factor * max(U_ref, sqrt(|g| Ly))", minimum=1.0),
     "cfl": Field("float", 0.25, "acoustic time-step factor: dt <= cfl h / (c0 + |u|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
     "visc_safety": Field("float", 0.125, "viscous limit: dt <= visc_safety h^2 / nu", minimum=0.0, maximum=1.0, exclusive_minimum=True),

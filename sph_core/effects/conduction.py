@@ -21,3 +21,16 @@ def conduction_pair(va, vb, k_a, k_b, t_a, t_b, r2, dwr, h):
     if ksum == 0.0:
         return 0.0
     return va * vb * 4.0 * k_a * k_b / ksum * (t_a - t_b) * r2 * dwr / (r2 + ETA2 * h * h)
+
+
+def terms(cfg):
+    """The conduction heat rate of the rates pass and dT/dt written out (effect ``conduction``)."""
+    from ..assembly import Term
+    if not cfg.thermal:
+        return []
+    lam_f, lam_w = ("0.5 * (d_lam_c + s_lam_c[b]) * ", "d_lam_c * ") if cfg.renorm_conduction else ("", "")
+    pair = "pq += {lam}conduction_pair(d_vol, s_vol[b], d_k, s_k[b], d_T, s_T[b], r2, dwr, hab)"
+    return [Term("conduction", "rates", "Cleary & Monaghan (1999) heat flux", acc={"q": "0.0"},
+                 pair={"fluid": pair.format(lam=lam_f), "walls": pair.format(lam=lam_w)},
+                 imports={"sph_core.effects.conduction": "conduction_pair"}),
+            Term("energy rate", "rates", "dT_a/dt = (m_a c_p dT_a/dt) / m_a", finish="t_dT[a] = q / d_m", order=2)]

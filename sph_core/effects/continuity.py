@@ -39,3 +39,58 @@ def continuity_pair(rho_a, rho_b, vb, du, dv, rx, ry, dwr, delta_hc0):
 def density_diffusion_pair(rho_a, rho_b, vb, dwr, delta_hc0):
     """The delta-SPH diffusion part of the pair's drho_a/dt."""
     return delta_hc0 * vb * 2.0 * (rho_a - rho_b) * dwr
+
+
+PLAIN = ("dr += continuity_pair(d_rho, s_rho[b], s_vol[b], d_u - s_{u}[b], d_v - s_{v}[b], rx, ry, dwr, "
+         "prm_delta_hc0)")
+
+CORRECTED = """
+dr += density_diffusion_pair(d_rho, s_rho[b], s_vol[b], dwr, prm_delta_hc0)
+gx = s_vol[b] * rx * dwr
+gy = s_vol[b] * ry * dwr
+du = s_{u}[b] - d_u
+dv = s_{v}[b] - d_v
+g00 += du * gx
+g01 += du * gy
+g10 += dv * gx
+g11 += dv * gy
+m0, m1, m2 = moment_pair(s_vol[b], rx, ry, dwr)
+mxx += m0
+mxy += m1
+myy += m2
+"""
+
+CORRECTED_FINISH = """
+dudx, _ = corrected(g00, g01, mxx, mxy, myy)
+_, dvdy = corrected(g10, g11, mxx, mxy, myy)
+dr -= d_rho * (dudx + dvdy)
+"""
+
+
+def terms(cfg):
+    """Summation density in the kernel-sum pass, or drho/dt in the density-rate pass (effect ``pressure``).
+
+    A wall neighbour enters the divergence with its own ghost velocity
+    (``ud``, ``vd``: the normal component mirrored antisymmetrically, the
+    tangential one symmetrically; :mod:`.walls`).
+    """
+    from ..assembly import Term
+    from ..kernel import KERNEL_SUM
+    if not cfg.moving and not cfg.initial:
+        return []
+    if cfg.summation or cfg.initial:
+        return [KERNEL_SUM, Term("summation density", "density", "rho_a = m_a sum_b W_ab",
+                                 finish="t_rho[a] = d_m * s")]
+    fluid, walls = dict(u="u", v="v"), dict(u="ud", v="vd")
+    out = Term("density rate", "density_rate", "drho_a/dt", finish="t_drho[a] = dr", order=2)
+    if cfg.kgc:
+        acc = {k: "0.0" for k in ("dr", "g00", "g01", "g10", "g11", "mxx", "mxy", "myy")}
+        return [Term("continuity, corrected divergence", "density_rate",
+                     "-rho_a tr(M_a^-1 sum_b V_b (v_b - v_a) (x) grad W_ab) + delta-SPH diffusion", acc=acc,
+                     pair={"fluid": CORRECTED.format(**fluid), "walls": CORRECTED.format(**walls)},
+                     finish=CORRECTED_FINISH,
+                     imports={"sph_core.effects.continuity": "density_diffusion_pair",
+                              "sph_core.gradient_correction": "corrected, moment_pair"}), out]
+    return [Term("continuity", "density_rate", "rho_a sum_b V_b (v_a - v_b) . grad W_ab + delta-SPH diffusion",
+                 acc={"dr": "0.0"}, pair={"fluid": PLAIN.format(**fluid), "walls": PLAIN.format(**walls)},
+                 imports={"sph_core.effects.continuity": "continuity_pair"}), out]

@@ -25,7 +25,9 @@ field on any particle arrangement, strained or anisotropic ones included,
 where the conservative form carries an O(1) error, but it conserves momentum
 only to truncation error.
 """
-from numba import njit
+from numba import njit, prange
+
+from ..fastmath import FASTMATH
 
 
 @njit(inline="always", cache=True)
@@ -51,3 +53,51 @@ def pressure_pair(va2, vb2, rho_a, rho_b, p_a, p_b, dwr):
 def pressure_difference_pair(vb, p_a, p_b, dwr):
     """Factor s with sum_b V_b (p_b - p_a) grad_a W_ab += s * r_ab (the uncorrected gradient of p at a)."""
     return vb * (p_b - p_a) * dwr
+
+
+CONSERVATIVE = """
+sp = pressure_pair(d_vol * d_vol, s_vol[b] * s_vol[b], d_rho, s_rho[b], d_p, s_p[b], dwr)
+pfx += sp * rx
+pfy += sp * ry
+"""
+
+CORRECTED = """
+sg = pressure_difference_pair(s_vol[b], d_p, s_p[b], dwr)
+gpx += sg * rx
+gpy += sg * ry
+m0, m1, m2 = moment_pair(s_vol[b], rx, ry, dwr)
+mxx += m0
+mxy += m1
+myy += m2
+"""
+
+
+def terms(cfg):
+    """The pressure force of the rates pass, and the momentum rate written out (effect ``pressure``)."""
+    from ..assembly import Term
+    if not cfg.moving:
+        return []
+    force = {"fx": "0.0", "fy": "0.0"}
+    out = Term("momentum rate", "rates", "dv_a/dt = (m_a dv_a/dt) / m_a", acc=force,
+               finish="t_ax[a] = fx / d_m\nt_ay[a] = fy / d_m", order=2)
+    if cfg.kgc:
+        term = Term("pressure, corrected gradient", "rates", "-(V_a) M_a^-1 sum_b V_b (p_b - p_a) grad W_ab",
+                    acc={**force, "gpx": "0.0", "gpy": "0.0", "mxx": "0.0", "mxy": "0.0", "myy": "0.0"},
+                    pair={"fluid": CORRECTED, "walls": CORRECTED},
+                    finish="gpx, gpy = corrected(gpx, gpy, mxx, mxy, myy)\nfx -= d_vol * gpx\nfy -= d_vol * gpy",
+                    imports={"sph_core.effects.pressure": "pressure_difference_pair",
+                             "sph_core.gradient_correction": "corrected, moment_pair"})
+    else:
+        term = Term("pressure, conservative", "rates", "-sum_b (V_a^2 + V_b^2) p_ab grad W_ab", acc=force,
+                    pair={"fluid": CONSERVATIVE, "walls": CONSERVATIVE},
+                    imports={"sph_core.effects.pressure": "pressure_pair"})
+    return [term, out]
+
+
+@njit(parallel=True, cache=True, fastmath=FASTMATH)
+def equation_of_state(rho, m, constants, p, vol):
+    """p_a from rho_a (linear EOS, ``constants = (rho0, c0, p_b)``), and the particle volume V_a = m_a / rho_a."""
+    rho0, c0, p_b = constants
+    for a in prange(rho.size):
+        p[a] = eos(rho[a], rho0, c0, p_b)
+        vol[a] = m[a] / rho[a]

@@ -17,3 +17,19 @@ from numba import njit
 def viscous_pair(va2, vb2, eta_ab, dwr):
     """Factor s with m_a dv_a/dt += s * (v_a - v_b), for the pair viscosity eta_ab."""
     return (va2 + vb2) * eta_ab * dwr
+
+
+def terms(cfg):
+    """The viscous force of the rates pass (effect ``viscosity``); walls enter with their no-slip ghost velocity."""
+    from ..assembly import Term
+    if not cfg.viscous:
+        return []
+    lam_f, lam_w = ("0.5 * (d_lam_v + s_lam_v[b]) * ", "d_lam_v * ") if cfg.renorm_viscosity else ("", "")
+    pair = """
+sv = {lam}viscous_pair(d_vol * d_vol, s_vol[b] * s_vol[b], prm_eta, dwr)
+pfx += sv * (d_u - s_u[b])
+pfy += sv * (d_v - s_v[b])
+"""
+    return [Term("viscosity", "rates", "sum_b (V_a^2 + V_b^2) eta (v_a - v_b) (dW/dr)/r", acc={"fx": "0.0", "fy": "0.0"},
+                 pair={"fluid": pair.format(lam=lam_f), "walls": pair.format(lam=lam_w)},
+                 imports={"sph_core.effects.viscosity": "viscous_pair"})]

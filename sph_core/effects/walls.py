@@ -56,3 +56,47 @@ def mls_linear(m0, mx, my, mxx, mxy, myy, f0, fx, fy, fallback):
 def ghost_value(wall_value, mirror_value):
     """2 * wall value - fluid value at the mirror point (no-slip / fixed T)."""
     return 2.0 * wall_value - mirror_value
+
+
+def terms(cfg):
+    """The dummy pressure of the wall condition: a pass over the dummies gathering from the fluid."""
+    from ..assembly import Term
+    if not (cfg.walls and cfg.moving):
+        return []
+    pair = "sw += wab\nspw += s_p[b] * wab\n"
+    if cfg.body:
+        pair += "sbr += s_rho[b] * (s_bx[b] * rx + s_by[b] * ry) * wab\n"
+    finish = """
+pd = wall_pressure(spw, sbr, sw, prm_p_b)
+t_p[a] = pd
+t_rho[a] = inverse_eos(pd, prm_rho0, prm_c0, prm_p_b)
+t_vol[a] = d_m / t_rho[a]
+"""
+    return [Term("wall pressure", "walls", "Adami et al. (2012) eq. 27", acc={"sw": "0.0", "spw": "0.0", "sbr": "0.0"},
+                 pair={"fluid": pair}, finish=finish, wab=True,
+                 imports={"sph_core.effects.walls": "wall_pressure", "sph_core.effects.pressure": "inverse_eos"})]
+
+
+def ghost_rules(walls, cfg, scene):
+    """How each dummy's ghost values follow from the fluid fit at its mirror point x_m.
+
+    Returns ``(fields, rules)``: the fluid fields to fit, each with the value a
+    dummy takes when no fluid is near (the wall's own), and the rules
+    ``(wall field, fluid field, offset, sign)`` meaning
+    ``wall field = offset + sign * fit(fluid field)(x_m)``, all per dummy:
+
+    * ``u, v`` (no-slip, the viscous term sees them): 2 v_wall - v(x_m);
+    * ``T``: 2 T_wall - T(x_m) on a fixed-temperature wall.
+    """
+    import numpy as np
+    fields, rules = {}, []
+    if cfg.moving:
+        fields["u"], fields["v"] = walls.u_wall, walls.v_wall
+        rules += [("u", "u", 2.0 * walls.u_wall, -np.ones(walls.n)), ("v", "v", 2.0 * walls.v_wall, -np.ones(walls.n))]
+        if not cfg.summation:
+            rules += [("ud", "u", 2.0 * walls.u_wall, -np.ones(walls.n)),
+                      ("vd", "v", 2.0 * walls.v_wall, -np.ones(walls.n))]
+    if cfg.thermal and walls.T_wall is not None:
+        fields["T"] = walls.T_wall
+        rules.append(("T", "T", 2.0 * walls.T_wall, -np.ones(walls.n)))
+    return fields, rules

@@ -6,6 +6,14 @@ every later formulation of the same numerics is compared with:
 
     python tests/baselines/generate.py        # writes tests/baselines/*.npz
 
+and, with strict IEEE arithmetic (the compiler keeps the source's order of
+every sum; see sph_core/fastmath.py), ``tests/baselines/strict/*.npz``:
+
+    SPHV_FASTMATH=0 python tests/baselines/generate.py --strict
+
+(at 0d29cc7, which had no such switch, by replacing ``fastmath=True`` with
+``fastmath=False`` throughout ``sph_core/``).
+
 Each case runs ``CASES[name]`` (a shipped scene and ``--set`` overrides) for
 ``STEPS`` steps and stores every fluid array in particle-id order. Rerunning
 the script on a later commit overwrites them; do that only for a change that
@@ -62,11 +70,13 @@ def fields_of(name: str, threads: int = 1) -> dict[str, np.ndarray]:
     return run(scene_of(name), threads=threads).fields
 
 
-def main(names=None) -> None:
+def main(names=None, folder: Path = HERE) -> None:
     for name in names or CASES:
-        np.savez_compressed(HERE / f"{name}.npz", **fields_of(name))
+        np.savez_compressed(folder / f"{name}.npz", **fields_of(name))
         print("wrote", name)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    args = sys.argv[1:]
+    strict = "--strict" in args
+    main([a for a in args if a != "--strict"], HERE / "strict" if strict else HERE)

@@ -1,0 +1,102 @@
+"""The registry: which modules contribute terms, in evaluation order, and the passes they make.
+
+Adding an effect is its own module with a ``terms(cfg)`` function and one line
+in :data:`TERM_SOURCES`. The order of the list is the order of the pair terms
+within a pass (it fixes the order of the floating-point sums); finishes run by
+each term's ``order`` (:class:`.assembly.Term`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from . import laplacian, shifting
+from .assembly import PassSpec, Term
+from .effects import body_force, conduction, continuity, pressure, viscosity, walls
+
+TERM_SOURCES = (
+    continuity.terms,                                  # summation density or drho/dt
+    lambda cfg: laplacian.terms(cfg, "density" if cfg.summation or cfg.initial else "density_rate"),
+    walls.terms,                                       # dummy pressure (Adami et al. 2012)
+    pressure.terms,
+    viscosity.terms,
+    conduction.terms,
+    shifting.terms,
+    body_force.terms,
+)
+
+PASSES = {
+    # pass name: (target set, source sets with their neighbour lists)
+    "density": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
+    "density_rate": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
+    "walls": ("walls", (("fluid", "dl"),)),
+    "rates": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
+}
+
+
+@dataclass(frozen=True)
+class Config:
+    """The switches a scene sets, as the terms read them."""
+
+    moving: bool
+    thermal: bool
+    viscous: bool
+    walls: bool
+    body: bool
+    summation: bool
+    kgc: bool
+    shifting: bool
+    renorm_viscosity: bool
+    renorm_conduction: bool
+    no_slip: bool
+    per_particle_h: bool
+    initial: bool = False
+
+    @classmethod
+    def of(cls, scene: dict, has_walls: bool) -> "Config":
+        eff, num = set(scene["effects"]), scene["numerics"]
+        moving = "pressure" in eff
+        renorm = num["laplacian"] == "renormalised"
+        return cls(
+            moving=moving, thermal="conduction" in eff, viscous="viscosity" in eff, walls=has_walls,
+            body="body_force" in eff, summation=num["density"] == "summation",
+            kgc=moving and num["pressure_gradient"] == "corrected",
+            shifting=moving and num["shifting"] == "fickian",
+            renorm_viscosity=renorm and "viscosity" in eff, renorm_conduction=renorm and "conduction" in eff,
+            no_slip="no_slip_walls" in eff,
+            per_particle_h=num.get("smoothing_length", "uniform") == "per_particle",
+        )
+
+
+def pass_specs(cfg: Config) -> dict[str, PassSpec]:
+    """Every pass the configuration needs, with its terms (passes without terms are left out)."""
+    by_stage: dict[str, list[Term]] = {}
+    for source in TERM_SOURCES:
+        for term in source(cfg):
+            terms = by_stage.setdefault(term.stage, [])
+            if term not in terms:
+                terms.append(term)
+    out = {}
+    for name, terms in by_stage.items():
+        target, sources = PASSES[name]
+        if not cfg.walls:
+            sources = tuple(s for s in sources if s[0] != "walls")
+            if target == "walls":
+                continue
+        out[name] = PassSpec(name, target, sources, tuple(terms), cfg.per_particle_h)
+    return out
+
+
+def initial_spec(cfg: Config) -> PassSpec:
+    """The kernel-sum pass that sets the masses at t = 0 (summation density, whatever the scene's formulation)."""
+    return pass_specs(replace(cfg, initial=True, summation=True))["density"]
+
+
+def laplacian_spec(cfg: Config) -> PassSpec | None:
+    """The kernel-sum pass for the Laplacian factors alone (a continuity scene's evaluation at t = 0)."""
+    terms = laplacian.terms(cfg, "density")
+    if not terms:
+        return None
+    target, sources = PASSES["density"]
+    if not cfg.walls:
+        sources = tuple(s for s in sources if s[0] != "walls")
+    return PassSpec("laplacian_factors", target, sources, tuple(terms), cfg.per_particle_h)
