@@ -12,7 +12,9 @@ of everything that decides the numbers:
 
 The cache directory is ``$SPHV_CACHE`` when set, else ``.cache/reference/``
 under the repository root.  Each stored result also carries
-``scene_hash`` and ``code_version`` from ``sphv_common.provenance``.
+``scene_hash`` and ``code_version`` from ``sphv_common.provenance``, and a
+``checksum`` of its content (``sphv_common.integrity``): an entry that is
+truncated or altered is reported on stderr and recomputed, never returned.
 """
 from __future__ import annotations
 
@@ -21,9 +23,11 @@ import dataclasses
 import hashlib
 import json
 import os
+import sys
 from pathlib import Path
 
-from sphv_common.atomic import write_json_atomic
+from sphv_common.errors import DamagedFile
+from sphv_common.integrity import read_json_checked, write_json_checked
 
 from . import linsolvers
 
@@ -65,14 +69,18 @@ def cache_key(case) -> str:
 
 
 def lookup(case) -> dict | None:
-    """The cached result for ``case``, or None."""
+    """The cached result for ``case``, or None (also for a damaged entry, which is then recomputed)."""
     path = cache_dir() / f"{cache_key(case)}.json"
     try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
+        return read_json_checked(path)
+    except FileNotFoundError:
+        return None
+    except DamagedFile as err:
+        print(f"reference cache: {err.key}: damaged ({str(err).split(': ', 1)[1].split(';')[0]}); recomputing",
+              file=sys.stderr)
         return None
 
 
 def store(case, result: dict) -> Path:
     """Write ``result`` under the key of ``case`` (atomically)."""
-    return write_json_atomic(cache_dir() / f"{cache_key(case)}.json", result)
+    return write_json_checked(cache_dir() / f"{cache_key(case)}.json", result)

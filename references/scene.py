@@ -9,6 +9,7 @@ grid                64         cells per side (N x N for the unit square)
 stretch             0.0        tanh wall clustering of the grid, ``references.grid`` (0: uniform)
 convection          central    FiPy convection term: central | powerlaw | exponential | hybrid | upwind
 max_sweeps          4000       SIMPLE sweep limit; reaching it -> status "not_converged: ..."
+checkpoint_every    100        sweeps between checkpoints of the iterate (``references.result``; 0: none)
 tolerance           1e-6       every scaled residual (``references.solver.Residuals``) below it
 pseudo_dt           2.0        pseudo-time step in buoyant time units L/U_b, U_b = sqrt(Ra Pr) kappa/L
                                (>= 1e29: no transient term, relaxation only)
@@ -66,11 +67,14 @@ def case_from_scene(scene: dict) -> CavityCase:
         raise SceneError("fluid.properties", "the Boussinesq mode takes constant properties; accepted: 'constant'")
     if mode == "lowmach" and not fluid.get("epsilon"):
         raise SceneError("fluid.epsilon", "missing; the low-Mach mode needs a number in (0, 1)")
+    _check_coupling(ref)
     eps = float(fluid["epsilon"] or 0.0)
     if mode == "lowmach" and eps >= 1.0:
         raise SceneError("fluid.epsilon", f"must be < 1 so that T_c > 0, got {eps}")
+    if fluid["Pr"] is None:
+        raise SceneError("fluid.Pr", "missing; the FV reference needs a number > 0 (e.g. 0.71 for air)")
     return CavityCase(
-        mode=mode, Ra=float(fluid["Ra"]), Pr=float(fluid["Pr"] if fluid["Pr"] is not None else 0.71),
+        mode=mode, Ra=float(fluid["Ra"]), Pr=float(fluid["Pr"]),
         epsilon=eps, T0=float(fluid["T0"]), p0=float(fluid["p0"]), properties=fluid["properties"],
         gravity=(g[0] / norm, g[1] / norm), size=tuple(float(x) for x in dom["size"]), walls=walls,
         grid=int(ref["grid"]), stretch=float(ref["stretch"]), convection=ref["convection"],
@@ -80,3 +84,23 @@ def case_from_scene(scene: dict) -> CavityCase:
         relax_temperature=float(ref["relax_temperature"]),
         solver_transport=ref["solver_transport"], solver_pressure=ref["solver_pressure"],
     )
+
+
+NO_PSEUDO_TIME = 1e29
+"""``reference.pseudo_dt`` at or above this means no transient term (``references.solver``)."""
+
+
+def _check_coupling(ref: dict) -> None:
+    """Refuse SIMPLEC with nothing on the momentum diagonal beyond the neighbours' sum.
+
+    SIMPLEC's pressure correction divides by a_P - sum a_nb. For the steady
+    momentum matrix that sum is zero (a_P = sum a_nb); only the relaxation
+    term a_P (1/alpha - 1) and the pseudo-time term rho V/dt make it positive,
+    so with relax_velocity = 1 and no pseudo-time the correction divides by zero.
+    """
+    if (ref["algorithm"] == "simplec" and ref["relax_velocity"] >= 1.0
+            and ref["pseudo_dt"] >= NO_PSEUDO_TIME):
+        raise SceneError("reference.relax_velocity",
+                         f"{ref['relax_velocity']:g} with algorithm 'simplec' and no pseudo-time "
+                         f"(pseudo_dt = {ref['pseudo_dt']:g}) makes the pressure correction divide by zero; "
+                         "accepted: relax_velocity < 1, a pseudo_dt below 1e29, or algorithm 'simple'")

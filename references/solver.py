@@ -21,7 +21,11 @@ sweep is one pseudo-time step of the SIMPLE algorithm (Patankar 1980):
 
 The steady state is declared when the scaled residuals (``Residuals``) all
 fall below ``tolerance``; if ``max_sweeps`` comes first the status says so and
-the numbers are not converged ones.
+the numbers are not converged ones. A linear solve that breaks down (a
+singular factor) ends the run with status ``breakdown: <equation> ... at sweep
+N``, and a stop request (SIGINT/SIGTERM, ``sphv_common.interrupt``) with
+``interrupted: ...`` after the sweep in progress; ``state``/``restore`` give the
+sweep-level checkpoint that ``references.result`` writes and resumes from.
 """
 from __future__ import annotations
 
@@ -30,6 +34,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from fipy import CellVariable, FaceVariable
+
+BREAKDOWNS = (RuntimeError, ArithmeticError, np.linalg.LinAlgError)
+"""What a linear solve raises when it breaks down (SuperLU: RuntimeError "Factor is exactly singular")."""
 
 from . import equations, linsolvers
 from .grid import CavityGrid
@@ -150,6 +157,31 @@ class CavitySolver:
         self._update_properties()
         self.sweeps = 0
         self.history: list[dict] = []
+        self.stage = "set-up"
+
+    # ---- checkpoint -----------------------------------------------------------------------
+    def state(self) -> tuple[dict[str, np.ndarray], dict]:
+        """The iterate after the last completed sweep: arrays and scalars that, restored, continue it exactly.
+
+        Everything else a sweep reads (density, properties, mass fluxes,
+        sources) is recomputed from these before it is used.
+        """
+        arrays = {"u": np.array(self.u.value), "v": np.array(self.v.value), "theta": np.array(self.theta.value),
+                  "p": self.p.copy(), "un": self.un.copy()}
+        meta = {"sweeps": self.sweeps, "p_th": self.p_th, "p_th_old": self.p_th_old, "history": self.history}
+        return arrays, meta
+
+    def restore(self, arrays: dict[str, np.ndarray], meta: dict) -> None:
+        """Continue from ``state()``'s output."""
+        self.u.setValue(arrays["u"])
+        self.v.setValue(arrays["v"])
+        self.theta.setValue(arrays["theta"])
+        self.p = np.array(arrays["p"])
+        self.un = np.array(arrays["un"])
+        self._update_properties()           # rho, mu, k and p_th from theta, as at the end of the sweep saved
+        self.p_th, self.p_th_old = meta["p_th"], meta["p_th_old"]
+        self.sweeps = int(meta["sweeps"])
+        self.history = list(meta["history"])
 
     # ---- set-up ---------------------------------------------------------------------------
     def _apply_walls(self):
@@ -280,11 +312,13 @@ class CavitySolver:
         self.src_v.setValue(-py + by + ey)
 
         self.eq_u.cacheMatrix()
+        self.stage = "momentum (u)"
         self.eq_u.cacheRHSvector()
         ru = self.eq_u.sweep(var=self.u, dt=dt, underRelaxation=c.relax_velocity,
                              solver=self.solver_T(), cacheResidual=True)
         Ru = np.asarray(self.eq_u.residualVector)
         diag = np.asarray(self.eq_u.matrix.takeDiagonal())
+        self.stage = "momentum (v)"
         self.eq_v.sweep(var=self.v, dt=dt, underRelaxation=c.relax_velocity,
                         solver=self.solver_T(), cacheResidual=True)
         Rv = np.asarray(self.eq_v.residualVector)
@@ -311,6 +345,7 @@ class CavitySolver:
         un[g.exterior] = (self.wall_u * g.normals[0] + self.wall_v * g.normals[1])[g.exterior]
 
         # pressure correction
+        self.stage = "pressure correction"
         m_star = self.rho_f * un
         imbalance = self._divergence(m_star)
         Df = g.face_average(D_relaxed)
@@ -327,6 +362,7 @@ class CavitySolver:
         un[I] -= Df[I] * g.face_normal_difference(pc)
 
         # energy with the corrected mass fluxes
+        self.stage = "energy"
         self._set_mass_flux()
         if self.lowmach:
             self.src_T.setValue((GAMMA - 1.0) / (2.0 * c.epsilon * GAMMA) * (self.p_th - self.p_th_old) / dt)
@@ -345,14 +381,23 @@ class CavitySolver:
                         energy=float(np.abs(Rt).sum() / (vol * U)))
         return res
 
-    def run(self, progress=None) -> dict:
-        """Sweep until every scaled residual < tolerance or max_sweeps; returns status and timing."""
+    def run(self, progress=None, checkpoint=None, checkpoint_every: int = 0, stop=None) -> dict:
+        """Sweep until every scaled residual < tolerance or max_sweeps; returns status and timing.
+
+        ``checkpoint(solver)`` is called after every ``checkpoint_every``-th
+        sweep; ``stop`` (a ``StopRequest``) is looked at after each sweep.
+        A resumed solver (``restore``) counts on from its sweep number.
+        """
         c = self.case
         t0 = time.perf_counter()
         status = f"not_converged: sweep limit {c.max_sweeps} reached"
         res = None
-        for _ in range(c.max_sweeps):
-            res = self.sweep()
+        while self.sweeps < c.max_sweeps:
+            try:
+                res = self.sweep()
+            except BREAKDOWNS as err:
+                status = f"breakdown: {self.stage} solve failed at sweep {self.sweeps + 1} ({err})"
+                break
             if not np.isfinite(res.worst()):
                 status = f"diverged: non-finite residual at sweep {self.sweeps}"
                 break
@@ -364,6 +409,11 @@ class CavitySolver:
             if self.sweeps > 1 and res.worst() < c.tolerance:
                 status = "ok"
                 break
+            if stop is not None and stop.signum is not None:
+                status = f"interrupted: {stop.name} after sweep {self.sweeps}"
+                break
+            if checkpoint is not None and checkpoint_every and self.sweeps % checkpoint_every == 0:
+                checkpoint(self)
         if res is not None and (not self.history or self.history[-1]["sweep"] != self.sweeps):
             self.history.append({"sweep": self.sweeps, "u": res.u, "v": res.v,
                                  "mass": res.mass, "energy": res.energy})

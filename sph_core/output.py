@@ -2,8 +2,10 @@
 
 Snapshots are VTK UnstructuredGrid files of vertex cells that ParaView reads,
 with a ``particles.vtu.series`` index (ParaView's file-series JSON) beside
-them. A checkpoint is an ``.npz`` of every fluid array (in particle-id order),
-the time, the step count and the scene hash, so ``sphv run`` can resume.
+them. A checkpoint is an ``.npz`` of whatever named arrays the run hands it
+(today the fluid arrays in particle-id order), the time, the step count, the
+scene hash and a checksum of all of it (``sphv_common.integrity``), so ``sphv
+run`` can resume and a damaged checkpoint is refused rather than resumed from.
 """
 from __future__ import annotations
 
@@ -14,6 +16,7 @@ import meshio
 import numpy as np
 
 from sphv_common.atomic import write_atomic
+from sphv_common.integrity import read_npz_checked, write_npz_checked
 
 CHECKPOINT = "checkpoint.npz"
 
@@ -38,22 +41,16 @@ def write_snapshot(out_dir: Path, index: int, t: float, fields: dict[str, np.nda
 
 
 def write_checkpoint(out_dir: Path, fields: dict[str, np.ndarray], t: float, steps: int,
-                     scene_hash: str, snapshots: int) -> Path:
-    """Atomically write the run's state."""
-    meta = {"t": t, "steps": steps, "scene_hash": scene_hash, "snapshots": snapshots}
-
-    def _write(tmp: Path) -> None:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, __meta__=np.array(json.dumps(meta)), **fields)
-    return write_atomic(Path(out_dir) / CHECKPOINT, _write)
+                     scene_hash: str, snapshots: int, **extra) -> Path:
+    """Atomically write the run's state: any dict of named arrays, plus the run's counters and ``extra`` metadata."""
+    meta = {"t": t, "steps": steps, "scene_hash": scene_hash, "snapshots": snapshots, **extra}
+    return write_npz_checked(Path(out_dir) / CHECKPOINT, fields, meta)
 
 
 def read_checkpoint(out_dir: Path):
-    """(fields, meta) of the checkpoint in ``out_dir``, or None if there is none."""
-    path = Path(out_dir) / CHECKPOINT
-    if not path.exists():
-        return None
-    with np.load(path) as data:
-        meta = json.loads(str(data["__meta__"]))
-        fields = {k: data[k] for k in data.files if k != "__meta__"}
-    return fields, meta
+    """(fields, meta) of the checkpoint in ``out_dir``, or None if there is none.
+
+    Raises ``sphv_common.errors.DamagedFile`` (one line, exit 2 at the command)
+    if the file is truncated or fails its checksum.
+    """
+    return read_npz_checked(Path(out_dir) / CHECKPOINT)

@@ -66,6 +66,10 @@ def derive(scene: dict) -> Parameters:
     c0 = num["c0_factor"] * max(fluid["U_ref"], math.sqrt(math.hypot(*g) * ly))
     rho0 = fluid["rho0"]
     nu = fluid["U_ref"] / fluid["Re"] if fluid["Re"] else None
+    # the scene layer accepts Ra with Pr in place of Re (the buoyant scaling); this core does not derive nu from it yet
+    if nu is None and ("viscosity" in eff or ("conduction" in eff and fluid["Pe"] is None)):
+        raise SceneError("fluid.Re", "missing; the SPH core takes nu from fluid.Re (and kappa from fluid.Pe, or "
+                                     "fluid.Pr with fluid.Re); fluid.Ra alone is not used yet")
     kappa = None
     if "conduction" in eff:
         if fluid["Pe"] is not None:

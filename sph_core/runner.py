@@ -3,6 +3,12 @@
 Throughput (``particle_steps_per_s``) counts only the stepping loop; the
 set-up, first force evaluation and JIT compilation (or cache load) are timed
 apart as ``startup_s``.
+
+Before anything is allocated a run is refused (``SceneError``, exit 2 at the
+command) when its memory estimate exceeds what the machine has available
+(:func:`estimate_memory`) or its output folder cannot be written. While it
+steps, SIGINT and SIGTERM stop it at the end of the current step with a
+checkpoint and status ``interrupted`` (``sphv_common.interrupt``).
 """
 from __future__ import annotations
 
@@ -14,9 +20,15 @@ from pathlib import Path
 import numba
 import numpy as np
 
+from sphv_common.atomic import ensure_writable_dir
+from sphv_common.errors import SceneError
+from sphv_common.interrupt import StopRequest
 from sphv_common.provenance import code_version, scene_hash
+from sphv_common.resources import gib, memory_bytes
 
+from .geometry import lattice_counts
 from .integrator import kick_drift_kick
+from .kernel import SUPPORT
 from .output import read_checkpoint, write_checkpoint, write_snapshot
 from .simulation import Simulation
 from .timestep import stable_dt
@@ -29,14 +41,60 @@ SERIAL_BELOW = 4000
 loop's start-up (tens of microseconds idle, milliseconds on a loaded machine)
 costs more than the loop."""
 
+BYTES_PER_FLUID = 40 * 8
+"""Bytes per fluid particle besides its neighbour lists: up to 32 float64
+columns of :class:`.state.Fluid` (the two-column shifting gradients counted
+twice) plus the set-up's lattice temporaries."""
+
+BYTES_PER_WALL = 24 * 8
+"""Bytes per dummy wall particle (:class:`.state.Walls` and its mirror points)."""
+
+
+def estimate_memory(scene: dict) -> tuple[int, int, int]:
+    """(fluid particles, wall particles, bytes) a run of ``scene`` needs, from its lattice alone.
+
+    Neighbour lists dominate: int32 rows of ``capacity`` entries per fluid
+    particle, one list against the fluid and one against the walls, with the
+    capacity :class:`.simulation.Simulation` starts from, 2 pi (2h/dx)^2 + 8.
+    Python integers throughout, so an absurd resolution gives a number, not an
+    overflow. It is a lower bound of the peak (rows grow when a list overflows).
+    """
+    nx, ny = lattice_counts(scene)
+    h_over_dx = scene["numerics"]["h_over_dx"]
+    layers = math.ceil(SUPPORT * h_over_dx - 1e-9)
+    dom = scene["domain"]
+    walls_x = (dom["left"]["kind"] == "wall") + (dom["right"]["kind"] == "wall")
+    walls_y = (dom["bottom"]["kind"] == "wall") + (dom["top"]["kind"] == "wall")
+    n_fluid = nx * ny
+    n_wall = (nx + walls_x * layers) * (ny + walls_y * layers) - n_fluid
+    capacity = int(2.0 * math.pi * (SUPPORT * h_over_dx) ** 2) + 8
+    lists = 2 if n_wall else 1
+    nbytes = n_fluid * (BYTES_PER_FLUID + lists * 4 * (capacity + 1)) + n_wall * BYTES_PER_WALL
+    return n_fluid, n_wall, nbytes
+
+
+def check_fits(scene: dict) -> None:
+    """Raise ``SceneError('resolution')`` when the run's estimate exceeds the memory available now."""
+    n_fluid, n_wall, need = estimate_memory(scene)
+    available, total = memory_bytes()
+    if available is not None and need > available:
+        has = f"{gib(available)} available" + (f" of {gib(total)}" if total else "")
+        raise SceneError("resolution", f"{scene['resolution']} gives {n_fluid:.3g} fluid and {n_wall:.3g} wall "
+                                       f"particles, about {gib(need)} with neighbour lists, and this machine has "
+                                       f"{has}; accepted: a resolution whose run fits in memory")
+
 
 @dataclass
 class RunOutcome:
-    """What a run gives back: the result fields (result.json, less metrics) and the final particles."""
+    """What a run gives back: the result fields (result.json, less metrics) and the final particles.
+
+    ``signal`` is the signal number (SIGINT, SIGTERM) that stopped the run early, else None.
+    """
 
     result: dict
     fields: dict[str, np.ndarray]
     sim: Simulation
+    signal: int | None = None
 
 
 def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None:
@@ -47,6 +105,10 @@ def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None
     sim._sort_fluid()   # the rates were saved with the state: no re-evaluation, so resuming is exact
 
 
+def _next_event(every: float, t: float) -> float:
+    return math.inf if every <= 0 else (math.floor(t / every + 1e-9) + 1) * every
+
+
 def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
         progress: bool = False, resume: bool = True) -> RunOutcome:
     """Advance ``scene`` to ``run.t_end``; write snapshots and checkpoints to ``out_dir``."""
@@ -54,6 +116,9 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     out = Path(out_dir) if out_dir is not None else None
     runc = scene["run"]
     t_end = runc["t_end"]
+    check_fits(scene)
+    if out is not None:
+        ensure_writable_dir(out, "--out")
 
     t0 = time.perf_counter()
     sim = Simulation(scene)
@@ -71,45 +136,21 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
             snapshots = found[1]["snapshots"]
             resumed_from = sim.t
 
-    def next_event(every, t):
-        return math.inf if every <= 0 else (math.floor(t / every + 1e-9) + 1) * every
-
-    next_out = next_event(runc["output_every"], sim.t)
-    next_ckpt = next_event(runc["checkpoint_every"], sim.t)
-    status = "ok"
     bar = _progress(progress, t_end, sim.t)
     steps0 = sim.step_count
     t_loop = time.perf_counter()
-    while sim.t < t_end * (1 - 1e-12):
-        if sim.step_count >= runc["max_steps"]:
-            status = f"max_steps: stopped at step {sim.step_count} (run.max_steps), t = {sim.t:.6g}"
-            break
-        target = min(t_end, next_out, next_ckpt)
-        dt = stable_dt(sim)
-        if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
-            dt = target - sim.t
-        kick_drift_kick(sim, dt)
-        if sim.step_count % MONITOR_EVERY == 0 and not _finite(sim):
-            status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
-            break
-        if sim.t >= next_out * (1 - 1e-12):
-            if out is not None:
-                write_snapshot(out, snapshots, sim.t, sim.in_original_order())
-                snapshots += 1
-            next_out = next_event(runc["output_every"], sim.t)
-        if sim.t >= next_ckpt * (1 - 1e-12):
-            if out is not None:
-                write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
-            next_ckpt = next_event(runc["checkpoint_every"], sim.t)
-        if bar is not None:
-            bar[0].update(bar[1], completed=sim.t)
+    with StopRequest() as stop:
+        status, snapshots = _step_loop(sim, runc, out, shash, snapshots, bar, stop)
     loop_s = time.perf_counter() - t_loop
     if bar is not None:
         bar[0].stop()
     if status == "ok" and not _finite(sim):
         status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
     fields = sim.in_original_order()
-    if out is not None:
+    if out is not None and stop.signum is not None:
+        # no snapshot: the resumed run then writes exactly the snapshots an uninterrupted one does
+        write_checkpoint(out, fields, sim.t, sim.step_count, shash, snapshots)
+    elif out is not None:
         write_snapshot(out, snapshots, sim.t, fields)
         write_checkpoint(out, fields, sim.t, sim.step_count, shash, snapshots + 1)
     steps = sim.step_count - steps0
@@ -131,7 +172,38 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
         "status": status,
         "parameters": {k: v for k, v in vars(sim.params).items()},
     }
-    return RunOutcome(result=result, fields=fields, sim=sim)
+    return RunOutcome(result=result, fields=fields, sim=sim, signal=stop.signum)
+
+
+def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
+    """Step to ``run.t_end``; (status, snapshots written). Ends early on max_steps, NaN or a stop request."""
+    t_end = runc["t_end"]
+    next_out = _next_event(runc["output_every"], sim.t)
+    next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
+    while sim.t < t_end * (1 - 1e-12):
+        if stop.signum is not None:
+            return f"interrupted: {stop.name} at step {sim.step_count}, t = {sim.t:.6g}", snapshots
+        if sim.step_count >= runc["max_steps"]:
+            return f"max_steps: stopped at step {sim.step_count} (run.max_steps), t = {sim.t:.6g}", snapshots
+        target = min(t_end, next_out, next_ckpt)
+        dt = stable_dt(sim)
+        if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
+            dt = target - sim.t
+        kick_drift_kick(sim, dt)
+        if sim.step_count % MONITOR_EVERY == 0 and not _finite(sim):
+            return f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}", snapshots
+        if sim.t >= next_out * (1 - 1e-12):
+            if out is not None:
+                write_snapshot(out, snapshots, sim.t, sim.in_original_order())
+                snapshots += 1
+            next_out = _next_event(runc["output_every"], sim.t)
+        if sim.t >= next_ckpt * (1 - 1e-12):
+            if out is not None:
+                write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
+            next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
+        if bar is not None:
+            bar[0].update(bar[1], completed=sim.t)
+    return "ok", snapshots
 
 
 def _finite(sim: Simulation) -> bool:

@@ -1,4 +1,9 @@
-"""Atomic file writes: a reader sees the old file or the new one, never half of one."""
+"""Atomic file writes: a reader sees the old file or the new one, never half of one.
+
+The new content goes to a temporary file beside the target, is flushed to disk,
+and only then renamed over the target; a write that fails part-way (a full
+disk, a kill) leaves the previous file as it was and removes the temporary.
+"""
 from __future__ import annotations
 
 import json
@@ -23,6 +28,40 @@ def write_atomic(path: str | Path, write: Callable[[Path], None]) -> Path:
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+    _fsync_dir(path.parent)
+    return path
+
+
+def _fsync_dir(folder: Path) -> None:
+    """Flush the folder entry of a rename, so the new name survives a power cut (POSIX only)."""
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def ensure_writable_dir(path: str | Path, key: str = "--out") -> Path:
+    """Create ``path`` if needed and prove it writable with a probe file, or raise ``SceneError(key)``.
+
+    Checked before a run starts, so a folder that cannot be written costs an
+    error message, not the hours of a run whose result then has nowhere to go.
+    """
+    from .errors import SceneError
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".write-probe.", dir=path)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        raise SceneError(key, f"{str(path)!r} cannot be created or written ({err.strerror or err}); "
+                              "accepted: a folder this user can write") from None
     return path
 
 

@@ -71,6 +71,8 @@ def _check_value(key: str, field: Field, value: Any) -> Any:
                 or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value)):
             raise bad
         value = [float(v) for v in value]
+        if not all(math.isfinite(v) for v in value):
+            raise bad
     elif t == "strlist":
         if not isinstance(value, (list, tuple)) or any(not isinstance(v, str) for v in value):
             raise bad

@@ -122,8 +122,13 @@ NUMERICS_SECTION = {
     "h_over_dx": Field("float", 1.3, "smoothing length over particle spacing", minimum=0.5, maximum=3.0),
     "c0_factor": Field("float", 10.0, "c0 = c0_factor * max(U_ref, sqrt(|g| Ly))", minimum=1.0),
     "cfl": Field("float", 0.25, "acoustic time-step factor: dt <= cfl h / (c0 + |u|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
-    "visc_safety": Field("float", 0.125, "viscous limit: dt <= visc_safety h^2 / nu", minimum=0.0, maximum=1.0, exclusive_minimum=True),
-    "therm_safety": Field("float", 0.1, "thermal limit: dt <= therm_safety h^2 / kappa", minimum=0.0, maximum=1.0, exclusive_minimum=True),
+    # The explicit Laplacian (sph_core.laplacian, the same operator for heat and momentum) is unstable above
+    # about 0.3 h^2/kappa: the conduction scene at 16 per side, h = 1.3 dx, ends with relative L2 error
+    # 9e-3 at therm_safety = 0.3 but 5.6 at 0.35 and 2e4 at 0.5; the bound 0.25 keeps a margin.
+    "visc_safety": Field("float", 0.125, "viscous limit: dt <= visc_safety h^2 / nu (stable below about 0.3)",
+                         minimum=0.0, maximum=0.25, exclusive_minimum=True),
+    "therm_safety": Field("float", 0.1, "thermal limit: dt <= therm_safety h^2 / kappa (stable below about 0.3)",
+                          minimum=0.0, maximum=0.25, exclusive_minimum=True),
     "force_safety": Field("float", 0.25, "body-force limit: dt <= force_safety sqrt(h / |a|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
     "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
     "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
@@ -142,6 +147,8 @@ REFERENCE_SECTION = {
     "convection": Field("str", "central", "FV convection scheme",
                         choices=("central", "powerlaw", "exponential", "hybrid", "upwind")),
     "max_sweeps": Field("int", 4000, "SIMPLE sweep limit; reaching it gives status 'not_converged'", minimum=1),
+    "checkpoint_every": Field("int", 100, "sweeps between checkpoints of the iterate in the output folder (0: none)",
+                              minimum=0),
     "tolerance": Field("float", 1e-6, "scaled-residual tolerance of the steady state", minimum=0.0, exclusive_minimum=True),
     "pseudo_dt": Field("float", 2.0, "pseudo-time step in units of L/U_b, U_b = sqrt(Ra Pr) kappa/L (>= 1e29: none)",
                        minimum=0.0, exclusive_minimum=True),

@@ -1,7 +1,12 @@
 """The ``sphv`` command: run a scene, run the reference, benchmark, verify.
 
-Bad input (a scene key, a --set value, an unknown effect) prints one line
-naming the key and what is accepted, and exits with status 2.
+Bad input (a scene key, a --set value, an unknown effect, an argument, an
+output folder that cannot be written, a run too large, a damaged checkpoint)
+prints one line ``sphv: error: KEY: ...`` naming the key or path and what is
+accepted, and exits with status 2. A write that fails mid-run (a full disk)
+prints one line and exits 1; the previous checkpoint is kept. A run stopped by
+SIGINT or SIGTERM writes a checkpoint and a result with status ``interrupted``
+and exits 128 + the signal number (130, 143).
 """
 from __future__ import annotations
 
@@ -10,8 +15,44 @@ import sys
 from pathlib import Path
 
 from sphv_common.errors import SceneError
+from sphv_common.interrupt import exit_status
 
 from . import __doc__ as _pkg_doc
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as the one line every other bad input gets (no usage block)."""
+
+    def error(self, message: str):
+        print(f"sphv: error: {message.removeprefix('argument ')}", file=sys.stderr)
+        sys.exit(2)
+
+
+def _count(minimum: int):
+    """argparse type: an integer >= ``minimum``, with the accepted range in the message."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < minimum:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {minimum}, got {text!r}")
+        return value
+    return parse
+
+
+def _counts(minimum: int):
+    """argparse type: comma-separated integers >= ``minimum``."""
+    one = _count(minimum)
+
+    def parse(text: str) -> str:
+        try:
+            [one(part) for part in text.split(",")]
+        except argparse.ArgumentTypeError:
+            raise argparse.ArgumentTypeError(
+                f"expected comma-separated integers >= {minimum}, got {text!r}") from None
+        return text
+    return parse
 
 
 def _add_run(sub):
@@ -20,13 +61,13 @@ def _add_run(sub):
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scene value by dotted path, e.g. --set run.t_end=0.5 (repeatable)")
     p.add_argument("--out", default=None, help="output folder (default runs/NAME-HASH)")
-    p.add_argument("--threads", type=int, default=None, help="Numba threads (default: all cores)")
+    p.add_argument("--threads", type=_count(1), default=None, help="Numba threads (default: all cores)")
     p.add_argument("--fresh", action="store_true", help="ignore a checkpoint in the output folder")
     p.set_defaults(func=_cmd_run)
 
 
 def _cmd_run(args) -> int:
-    from sphv_common.atomic import write_json_atomic
+    from sphv_common.integrity import write_json_checked
     from sphv_common.provenance import scene_hash
     from sphv_common.scene import load_scene
 
@@ -37,16 +78,14 @@ def _cmd_run(args) -> int:
 
     scene = load_scene(args.scene, args.overrides)
     check_effects(scene)
-    if args.threads is not None and args.threads < 1:
-        raise SceneError("--threads", f"expected an integer >= 1, got {args.threads}")
     out = Path(args.out) if args.out else Path("runs") / f"{scene['name']}-{scene_hash(scene)[:10]}"
     outcome = run(scene, out_dir=out, threads=args.threads, progress=sys.stderr.isatty(),
                   resume=not args.fresh)
     result = outcome.result
     result["metrics"] = metrics.compute(scene, outcome.fields, result)
-    write_json_atomic(out / "result.json", result)
+    write_json_checked(out / "result.json", result)
     _print_summary(result, out)
-    return 0 if result["status"] == "ok" else 1
+    return exit_status(outcome.signal, result["status"])
 
 
 def _print_summary(result: dict, out: Path) -> None:
@@ -74,28 +113,58 @@ def _add_reference(sub):
 
 def _add_bench(sub):
     p = sub.add_parser("bench", help="throughput of the SPH core (particle-steps/s, pairs/s, per-effect cost)")
-    p.add_argument("--sizes", default="10000,40000", help="particle counts (comma separated)")
-    p.add_argument("--threads", default="1,2", help="thread counts (comma separated)")
-    p.add_argument("--steps", type=int, default=60, help="timed steps per repeat")
-    p.add_argument("--repeats", type=int, default=3, help="repeats; the median is reported")
+    p.add_argument("--sizes", type=_counts(16), default="10000,40000", help="particle counts (comma separated)")
+    p.add_argument("--threads", type=_counts(1), default="1,2", help="thread counts (comma separated)")
+    p.add_argument("--steps", type=_count(1), default=60, help="timed steps per repeat")
+    p.add_argument("--repeats", type=_count(1), default=3, help="repeats; the median is reported")
     p.add_argument("--json", default=None, help="also write the figures to this JSON file")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key of the Taylor-Green scene, e.g. numerics.h_over_dx=1.3")
     p.add_argument("--pysph-python", default=None, metavar="PATH",
                    help="a Python interpreter with PySPH installed, for the side-by-side run")
     p.add_argument("--pysph-t-end", type=float, default=0.1, help="end time of the PySPH runs (default 0.1)")
-    p.set_defaults(func=lambda a: __import__("verification.bench", fromlist=["main"]).main(a))
+    p.set_defaults(func=_cmd_bench)
+
+
+def _cmd_bench(args) -> int:
+    """Check what bench would otherwise find out part-way (a size too large, an unwritable --json), then run it."""
+    import math
+
+    from sphv_common.atomic import ensure_writable_dir
+    from sphv_common.scene import load_scene
+
+    from sph_core.runner import check_fits
+
+    from . import bench
+
+    for n in args.sizes.split(","):
+        try:
+            check_fits(load_scene(bench.SCENE, [*args.overrides, f"resolution={round(math.sqrt(int(n)))}"]))
+        except SceneError as err:
+            if err.key != "resolution":
+                raise
+            raise SceneError("--sizes", f"{n} particles: {str(err).split(': ', 1)[1]}") from None
+    if args.json:
+        ensure_writable_dir(Path(args.json).resolve().parent, "--json")
+    return bench.main(args)
 
 
 def _add_verify(sub):
     p = sub.add_parser("verify", help="run the verification suite, write reports/, exit 1 if a gate fails")
     p.add_argument("--reports", default="reports", help="output folder for the report")
-    p.add_argument("--threads", type=int, default=None)
-    p.set_defaults(func=lambda a: __import__("verification.suite", fromlist=["main"]).main(a))
+    p.add_argument("--threads", type=_count(1), default=None)
+    p.set_defaults(func=_cmd_verify)
+
+
+def _cmd_verify(args) -> int:
+    from sphv_common.atomic import ensure_writable_dir
+
+    ensure_writable_dir(args.reports, "--reports")
+    return __import__("verification.suite", fromlist=["main"]).main(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sphv", description=(_pkg_doc or "").strip())
+    parser = _Parser(prog="sphv", description=(_pkg_doc or "").strip())
     sub = parser.add_subparsers(dest="command", required=True)
     _add_run(sub)
     _add_reference(sub)
@@ -112,6 +181,10 @@ def main(argv: list[str] | None = None) -> int:
     except SceneError as err:
         print(f"sphv: error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:    # a write failed mid-run (full disk, quota): atomic writes kept the last good files
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"sphv: error: {where}{err.strerror or err} (files written before are intact)", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("sphv: interrupted (the last checkpoint is kept)", file=sys.stderr)
         return 130
