@@ -113,7 +113,7 @@ def test_bad_set_exits_2_with_one_line(bad, capsys, tmp_path):
     rc = cli.run([str(BOUS), "--set", bad, "--out", str(tmp_path)])
     err = capsys.readouterr().err
     assert rc == 2
-    assert err.count("\n") == 1 and "Traceback" not in err and err.startswith("sphv reference: ")
+    assert err.count("\n") == 1 and "Traceback" not in err and err.startswith("sphv: error: ")   # the prefix every sphv command uses (issue #11)
 
 
 def test_non_cavity_scene_is_refused():
