@@ -414,7 +414,10 @@ class CavitySolver:
                 break
             if checkpoint is not None and checkpoint_every and self.sweeps % checkpoint_every == 0:
                 checkpoint(self)
-        if res is not None and (not self.history or self.history[-1]["sweep"] != self.sweeps):
+        # the last sweep's residuals close the history, except after an interrupt: the resumed run
+        # continues the cadence, so its history is the uninterrupted one's
+        if (res is not None and not status.startswith("interrupted")
+                and (not self.history or self.history[-1]["sweep"] != self.sweeps)):
             self.history.append({"sweep": self.sweeps, "u": res.u, "v": res.v,
                                  "mass": res.mass, "energy": res.energy})
         return {"status": status, "sweeps": self.sweeps, "wall_time_s": time.perf_counter() - t0}
