@@ -32,14 +32,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     """Solve; raises ``SceneError`` on bad input (the ``sphv`` front end prints it and exits 2)."""
-    from .result import solve
+    from .result import check_fits, solve
     from .scene import case_from_scene, load
 
     overrides = list(args.overrides)
     if args.grid is not None:
         overrides.append(f"reference.grid={args.grid}")
     scene = load(args.scene, overrides)
-    case_from_scene(scene)                     # every reference-specific check, before anything is written
+    check_fits(case_from_scene(scene))         # every reference-specific check, before anything is written
     out = Path(args.out) if args.out else Path("runs") / "reference" / f"{scene['name']}-g{scene['reference']['grid']}"
     ensure_writable_dir(out, "--out")
     progress = None

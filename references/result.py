@@ -16,15 +16,34 @@ from pathlib import Path
 
 import numpy as np
 
+from sphv_common.errors import SceneError
 from sphv_common.integrity import read_npz_checked, write_npz_checked
 from sphv_common.interrupt import StopRequest
 from sphv_common.provenance import code_version, scene_hash
+from sphv_common.resources import gib, memory_bytes
 
 from . import cache, linsolvers, metrics
 from .scene import case_from_scene
 from .solver import CavitySolver
 
 CHECKPOINT = "checkpoint.npz"
+
+BYTES_PER_CELL = 7000
+"""Peak memory per cell of a solve with the LU solvers, measured from the resident-set growth over
+three sweeps: 12.9 kB per cell on a 32 grid, 7.4 kB on a 96 grid (the fixed overhead spreads out;
+the factor's fill grows slowly with N), so 7 kB is a lower bound for large grids."""
+
+
+def check_fits(case) -> None:
+    """Raise ``SceneError('reference.grid')`` when the solve's estimate exceeds the memory available now."""
+    ny = max(2, int(round(case.grid * case.size[1] / case.size[0])))
+    cells = case.grid * ny
+    available, total = memory_bytes()
+    if available is not None and cells * BYTES_PER_CELL > available:
+        has = f"{gib(available)} available" + (f" of {gib(total)}" if total else "")
+        raise SceneError("reference.grid", f"{case.grid} gives {cells:.3g} cells, about "
+                                           f"{gib(cells * BYTES_PER_CELL)}, and this machine has {has}; "
+                                           "accepted: a grid whose solve fits in memory")
 
 
 def solve(scene: dict, use_cache: bool = True, progress=None, out_dir: str | Path | None = None,
@@ -42,6 +61,7 @@ def solve(scene: dict, use_cache: bool = True, progress=None, out_dir: str | Pat
     solve), ``signal`` (the signal number that interrupted it, else null).
     """
     case = case_from_scene(scene)
+    check_fits(case)
     if use_cache:
         hit = cache.lookup(case)
         if hit is not None:

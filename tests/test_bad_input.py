@@ -98,6 +98,7 @@ CASES = [
     ("bench-json", lambda d: ["bench", "--json", FORBIDDEN + "/bench.json"], "--json"),
     # too large for the machine
     ("run-too-large", lambda d: ["run", COND, "--set", "resolution=1000000000"], "resolution"),
+    ("reference-too-large", lambda d: ["reference", BOUS, "--grid", "1000000"], "reference.grid"),
     ("bench-too-large", lambda d: ["bench", "--sizes", "1000,1000000000000000000"], "--sizes"),
     # files
     ("no-scene-file", lambda d: ["run", str(d / "nope.toml")], str("nope.toml")),
