@@ -62,9 +62,10 @@ def _kill_interrupt_finish(args, out, cwd, stop_signal):
     """SIGKILL after the first checkpoint, ``stop_signal`` after the next one, then run to the end."""
     ckpt = out / "checkpoint.npz"
     first = _start(args, cwd)
-    inode = _wait_for_new_checkpoint(first, ckpt)
+    _wait_for_new_checkpoint(first, ckpt)
     first.send_signal(signal.SIGKILL)
     first.wait()
+    inode = os.stat(ckpt).st_ino        # after the death: a later checkpoint of the first run is not "new"
     assert not (out / "result.json").exists()          # it died mid-run
 
     second = _start(args, cwd)
