@@ -1,8 +1,5 @@
 """A run carries exactly the scene's effects: no arrays and no compiled branch for the others."""
 import numpy as np
-from numba import types
-
-from sph_core import passes
 from sph_core.simulation import Simulation
 
 from .conftest import run_case, scene
@@ -26,31 +23,31 @@ def test_conduction_only_scene_has_no_velocity_and_never_moves():
     assert result["steps"] > 10
 
 
-def _signature_args(dispatcher, n_args):
-    return [sig for sig in dispatcher.signatures if len(sig) == n_args]
+def test_compiled_passes_hold_exactly_the_scene_terms():
+    """The generated rates pass of a conduction scene has no flow term and reads no flow field;
+    that of the periodic Taylor-Green scene has no conduction term, no wall loop and no temperature."""
+    cond = Simulation(scene("conduction", "resolution=12"))
+    tg = Simulation(scene("taylor_green", "resolution=20"))
+    _, cond_args, _, cond_src = cond.passes["rates"]
+    _, tg_args, _, tg_src = tg.passes["rates"]
+    assert "conduction_pair" in cond_src and "wl_nbr" in cond_src
+    for absent in ("pressure", "viscous_pair", "shift_weight", "moment_pair", "f_u", "f_ax"):
+        assert absent not in cond_src, absent
+    assert not [a for a in cond_args if a in ("f_u", "f_v", "f_p", "f_ax", "prm_eta")]
+    assert "conduction_pair" not in tg_src and "wl_" not in tg_src
+    assert not [a for a in tg_args if a.startswith("w_") or a in ("f_T", "f_k", "f_dT", "f_bx")]
+    assert "moment_pair" in tg_src and "shift_weight" in tg_src and "viscous_pair" in tg_src
+    assert set(tg.passes) == {"rates", "density_rate", "laplacian_factors", "initial"}
+    assert "walls" not in cond.passes and "density" not in cond.passes
 
 
-def test_compiled_rates_pass_is_specialised_on_absent_effects():
-    """The rates pass compiled for a conduction scene has NoneType for every flow field.
-
-    Numba prunes ``if x is not None`` branches on arguments typed NoneType
-    before it types the function, so these signatures carry no code (and no
-    per-pair branch) for the absent effects.
-    """
-    Simulation(scene("conduction", "resolution=12"))
-    Simulation(scene("taylor_green", "resolution=20"))
-    names = passes.fluid_rates.py_func.__code__.co_varnames[: passes.fluid_rates.py_func.__code__.co_argcount]
-    sigs = [dict(zip(names, sig)) for sig in passes.fluid_rates.signatures]
-    conduction = [s for s in sigs if s["T"] != types.none and s["p"] == types.none]
-    flow = [s for s in sigs if s["p"] != types.none and s["T"] == types.none and s["wx"] == types.none]
-    assert conduction, "no conduction-only specialisation compiled"
-    assert flow, "no isothermal periodic specialisation compiled"
-    for s in conduction:
-        for field in ("p", "u", "v", "eta", "ax", "ay", "grho", "kgc", "bx"):
-            assert s[field] == types.none, field
-    for s in flow:
-        for field in ("T", "k", "dT", "wx", "wu", "wT", "bx"):
-            assert s[field] == types.none, field
+def test_explain_lists_stages_and_terms():
+    text = Simulation(scene("taylor_green", "resolution=20")).explain()
+    assert "neighbours -> density -> equation of state -> walls -> rates -> diagnostics" in text
+    for term in ("pressure, corrected gradient", "viscosity", "shifting gradients",
+                 "continuity, corrected divergence", "Laplacian factor, viscosity"):
+        assert term in text, term
+    assert "conduction" not in text
 
 
 def test_result_does_not_depend_on_the_thread_count():
