@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import SceneError
+from .shipped import resolve_scene_path
 
 SCENE_DIR = Path(__file__).resolve().parent.parent / "verification" / "scenes"
 """The shipped scene files (read by both solvers)."""
@@ -222,7 +223,7 @@ def resolve_scene(raw: dict) -> dict:
 
 def load_scene(path: str | Path, overrides: Iterable[str] = ()) -> dict:
     """Read a scene file, apply ``--set`` overrides, validate and resolve it."""
-    path = Path(path)
+    path = resolve_scene_path(path)
     try:
         text = path.read_text()
     except FileNotFoundError:

@@ -88,10 +88,34 @@ def _add_bench(sub):
 
 
 def _add_verify(sub):
-    p = sub.add_parser("verify", help="run the verification suite, write reports/, exit 1 if a gate fails")
-    p.add_argument("--reports", default="reports", help="output folder for the report")
-    p.add_argument("--threads", type=int, default=None)
-    p.set_defaults(func=lambda a: __import__("verification.suite", fromlist=["main"]).main(a))
+    p = sub.add_parser("verify", help="run a verification suite, write its report, exit 1 if a gate fails")
+    p.add_argument("--suite", default="quick", help="quick, full, smoke, or a suite file (TOML)")
+    p.add_argument("--out", "--reports", dest="out", default=None,
+                   help="report folder (default reports/verify for quick, reports/verify-NAME otherwise)")
+    p.add_argument("--jobs", type=int, default=1, help="local worker processes (default 1: in this process)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="run the cases on this Dask scheduler")
+    p.add_argument("--threads", type=int, default=1, help="Numba threads per worker (default 1)")
+    p.add_argument("--force", action="store_true", help="recompute every run, ignoring the store and records")
+    p.add_argument("--store", default=None, help="run-store folder (default $SPHV_CACHE/store or .cache/store)")
+    p.add_argument("--strict", action="store_true", help="count pending gates (solver not available) as failed")
+    p.set_defaults(func=lambda a: __import__("verification.verify", fromlist=["main"]).main(a))
+
+
+def _add_converge(sub):
+    p = sub.add_parser("converge", help="one h-refinement study of a scene: order, Richardson value, GCI")
+    p.add_argument("scene", help="scene name or file")
+    p.add_argument("--levels", required=True, help="resolutions (SPH) or grids (FV), comma separated, e.g. 20,40,80")
+    p.add_argument("--metric", action="append", default=[], help="metric to study (repeatable; default: all scalars)")
+    p.add_argument("--solver", default="sph", help="sph or fv (default sph)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument("--force", action="store_true", help="recompute, ignoring the run store")
+    p.add_argument("--store", default=None, help="run-store folder")
+    p.set_defaults(func=lambda a: __import__("verification.converge", fromlist=["main"]).main(a))
+
+
+def _add_scenes(sub):
+    p = sub.add_parser("scenes", help="list the shipped scenes with their descriptions and effects")
+    p.set_defaults(func=lambda a: __import__("verification.scene_list", fromlist=["main"]).main(a))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -101,6 +125,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_reference(sub)
     _add_bench(sub)
     _add_verify(sub)
+    _add_converge(sub)
+    _add_scenes(sub)
     return parser
 
 

@@ -1,0 +1,149 @@
+"""Judging a suite's gates from its runs: pass, fail, or pending.
+
+A gate's value (``of``):
+
+* ``value`` -- the metric at level ``at``; with ``at = "all"`` every level is
+  checked and the worst one is reported;
+* ``order`` -- the observed order p of the metric over the three finest levels;
+* ``richardson`` -- its Richardson value; ``gci`` -- its GCI_fine
+  (``verification.studies``, Celik et al. 2008).
+
+It passes when |value - reference|/|reference| <= tolerance (a gate with a
+reference value), and min <= value <= max (bounds; an error metric against an
+exact solution is bounded by ``max``). A run that did not end with status
+"ok", or raised, fails every gate of its case.
+
+**Pending.** A case whose solver refuses its scene today (the SPH core has no
+buoyancy yet: ``sphv run`` exits 2 on a cavity scene) does not fail the suite:
+its gates are ``pending``, listed with the solver's reason ("not available:
+...") and counted apart, and the exit status is 0 when nothing failed. A
+capability that does not exist yet is not an accuracy regression; failing
+would keep every ``make verify`` red until another issue lands, and dropping
+the case would hide that it is still owed. ``sphv verify --strict`` counts
+pending gates as failed, for the day every solver is expected to run its cases.
+"""
+from __future__ import annotations
+
+import math
+
+from . import refvalues
+from .studies import study
+
+
+def _metric(run, metric):
+    if run.record is None:
+        return None
+    val = run.record.get("metrics", {}).get(metric)
+    return float(val) if isinstance(val, (int, float)) and not isinstance(val, bool) else None
+
+
+def case_runs(runs, case_id):
+    return sorted((r for r in runs if r.case_id == case_id), key=lambda r: r.level)
+
+
+def case_study(runs, case_id, metric):
+    rs = case_runs(runs, case_id)
+    return study([r.level for r in rs], [_metric(r, metric) for r in rs])
+
+
+def _reference_value(gate, runs, level):
+    """(value or None, source text)."""
+    ref = gate.reference or {}
+    if "table" in ref:
+        row = refvalues.table_row(ref)
+        return row["value"], row["source"]
+    if "value" in ref:
+        return float(ref["value"]), ref["source"]
+    if "case" in ref:
+        of = ref.get("of", "richardson")
+        metric = ref.get("metric", gate.metric)
+        src = f"case {ref['case']} of this suite ({metric}, {of}{'' if of != 'value' else f' at {level}'})"
+        if of == "value":
+            other = [r for r in case_runs(runs, ref["case"]) if r.level == level]
+            return (_metric(other[0], metric) if other else None), src
+        st = case_study(runs, ref["case"], metric)
+        return (st[{"richardson": "richardson", "order": "p", "gci": "gci_fine"}[of]] if st else None), src
+    if "exact" in ref:
+        return None, f"exact solution: {ref['exact']}"
+    return None, "bounds only"
+
+
+def _judge(gate, value, ref_value):
+    """(passed, error) for one value."""
+    if value is None or not math.isfinite(value):
+        return False, None
+    err = None
+    ok = True
+    if gate.tolerance is not None:
+        if ref_value is None or ref_value == 0:
+            return False, None
+        err = abs(value - ref_value) / abs(ref_value)
+        ok = err <= gate.tolerance
+    if gate.min is not None:
+        ok = ok and value >= gate.min
+    if gate.max is not None:
+        ok = ok and value <= gate.max
+    return ok, err
+
+
+def _tolerance_text(gate):
+    parts = []
+    if gate.tolerance is not None:
+        parts.append(f"|rel. diff.| <= {gate.tolerance:g}")
+    if gate.min is not None:
+        parts.append(f">= {gate.min:g}")
+    if gate.max is not None:
+        parts.append(f"<= {gate.max:g}")
+    return " and ".join(parts)
+
+
+def evaluate_gate(gate, case, runs) -> dict:
+    rs = case_runs(runs, case.id)
+    out = {"name": gate.name, "case": case.id, "solver": case.solver, "metric": gate.metric, "of": gate.of,
+           "at": gate.at, "value": None, "reference": None, "reference_source": None, "error": None,
+           "tolerance": _tolerance_text(gate), "rel_tolerance": gate.tolerance, "min": gate.min,
+           "max": gate.max, "reason": gate.reason, "status": "fail", "note": "",
+           "runs": [r.provenance() for r in rs]}
+    _, out["reference_source"] = _reference_value(gate, runs, rs[-1].level if rs else None)
+    if any(r.source == "pending" for r in rs):
+        out["status"], out["note"] = "pending", rs[0].note
+        return out
+    bad = [r for r in rs if not r.ok]
+    if bad:
+        r = bad[0]
+        out["note"] = f"level {r.level}: " + (r.note or f"status {r.record.get('status') if r.record else r.source}")
+        return out
+    if any(r.stale for r in rs):
+        out["note"] = "stale record(s): computed with another code digest"
+    if gate.of == "value":
+        levels = [r.level for r in rs] if gate.at == "all" else [rs[-1].level if gate.at == "finest" else gate.at]
+        worst = None
+        for r in rs:
+            if r.level not in levels:
+                continue
+            value = _metric(r, gate.metric)
+            ref_value, _ = _reference_value(gate, runs, r.level)
+            ok, err = _judge(gate, value, ref_value)
+            score = (0 if ok else 1, err if err is not None else (value if value is not None else math.inf))
+            if worst is None or score > worst[0]:
+                worst = (score, r, value, ref_value, ok, err)
+        _, r, value, ref_value, ok, err = worst
+        out.update(value=value, reference=ref_value, error=err, status="pass" if ok else "fail",
+                   runs=[r.provenance()] if gate.at != "all" else out["runs"])
+        if gate.at == "all":
+            out["note"] = (out["note"] + "; " if out["note"] else "") + f"worst level {r.level}"
+        return out
+    st = case_study(runs, case.id, gate.metric)
+    if st is None:
+        out["note"] = "fewer than 3 finite values: no study"
+        return out
+    value = {"order": st["p"], "richardson": st["richardson"], "gci": st["gci_fine"]}[gate.of]
+    ref_value, _ = _reference_value(gate, runs, None)
+    ok, err = _judge(gate, value, ref_value)
+    out.update(value=value, reference=ref_value, error=err, status="pass" if ok else "fail",
+               note="; ".join(x for x in (out["note"], st["note"]) if x))
+    return out
+
+
+def evaluate(suite, runs) -> list[dict]:
+    return [evaluate_gate(g, c, runs) for c in suite.cases for g in c.gates]

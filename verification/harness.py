@@ -1,0 +1,116 @@
+"""Running a suite: one run per (case, level), each taken from the store, a record, or computed.
+
+For each case and level the scene is loaded with the case's overrides and
+``<level key>=<level>``, hashed, and looked up:
+
+1. the run store (``verification.store.RunStore``) under
+   ``run_key(solver, scene_hash, level, digest)`` -- unless ``force``;
+2. the suite's committed records, if it has a ``records`` folder: a fresh
+   record is used as it is, a stale one (code digest changed) is used and
+   marked stale -- unless ``force``;
+3. otherwise it is computed by the executor, and the result is put in the
+   store (and, for a suite with records, the records folder) as soon as it
+   comes back, so a suite killed part-way recomputes only what had not finished.
+
+A case whose solver refuses its scene (``Solver.refuses``) is not run: its
+runs are ``pending`` with the solver's reason.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from sphv_common.provenance import code_version, scene_hash
+from sphv_common.scene import load_scene
+
+from .solvers import get
+from .store import Records, RunStore, run_key
+
+
+@dataclass
+class Run:
+    case_id: str
+    solver: str
+    level: int
+    scene_hash: str
+    key: str
+    digest: str
+    scene: dict = field(repr=False, default=None)
+    record: dict | None = None
+    source: str = ""          # store | record | computed | pending | error
+    stale: bool = False
+    note: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.record is not None and self.record.get("status") == "ok"
+
+    def provenance(self) -> dict:
+        rec = self.record or {}
+        return {"case": self.case_id, "solver": self.solver, "level": self.level, "scene_hash": self.scene_hash,
+                "code_version": rec.get("code_version"), "digest": rec.get("harness", {}).get("digest", self.digest),
+                "source": self.source, "stale": self.stale, "status": rec.get("status", self.source),
+                "wall_time_s": rec.get("wall_time_s"), "note": self.note}
+
+
+def plan(suite) -> list[Run]:
+    """Every run of the suite, its scene resolved and hashed (SceneError on a bad scene or override)."""
+    runs = []
+    for case in suite.cases:
+        solver = get(case.solver)
+        digest = solver.digest()
+        for level in case.levels:
+            scene = load_scene(case.scene, case.overrides + [f"{solver.level_key}={level}"])
+            h = scene_hash(scene)
+            runs.append(Run(case.id, case.solver, level, h, run_key(case.solver, h, level, digest), digest, scene))
+    return runs
+
+
+def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = False, log=print) -> list[Run]:
+    """Fill every run's record (see the module docstring); returns ``runs``."""
+    records = Records(suite.records) if suite.records else None
+    todo = []
+    refused: dict[str, str | None] = {}
+    for run in runs:
+        if run.case_id not in refused:
+            refused[run.case_id] = get(run.solver).refuses(run.scene)
+        if refused[run.case_id]:
+            run.source, run.note = "pending", f"not available: {refused[run.case_id]}"
+            continue
+        if not force:
+            rec, state = store.get(run.key)
+            if state == "damaged":
+                log(f"  damaged store entry for {run.case_id}@{run.level}: recomputing")
+            if rec is not None:
+                run.record, run.source = rec, "store"
+                continue
+            if records is not None:
+                rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest)
+                if rec is not None:
+                    run.record, run.source, run.stale = rec, "record", state == "stale"
+                    if run.stale:
+                        run.note = "stale record: computed with another code digest (--force recomputes)"
+                    continue
+        todo.append(run)
+    log(f"{len(runs)} runs: {sum(r.source == 'store' for r in runs)} from the store, "
+        f"{sum(r.source == 'record' for r in runs)} from committed records, "
+        f"{sum(r.source == 'pending' for r in runs)} not available, {len(todo)} to compute ({executor.describe()})")
+    t0 = time.perf_counter()
+    tasks = [(r.solver, r.scene) for r in todo]
+    for n, (i, result) in enumerate(executor.run(tasks, use_cache=not force), 1):
+        run = todo[i]
+        if isinstance(result, BaseException):
+            run.source, run.note = "error", f"{type(result).__name__}: {result}"
+            log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: ERROR {run.note}")
+            continue
+        result["harness"] = {"digest": run.digest, "key": run.key, "case": run.case_id, "level": run.level,
+                             "harness_code_version": code_version()}
+        run.record, run.source = result, "computed"
+        if run.ok:
+            store.put(run.key, result)
+            if records is not None:
+                records.put(run.case_id, run.level, run.key, result)
+        log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: {result.get('status')}, "
+            f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"
+            f"  [{time.perf_counter() - t0:.0f} s]")
+    return runs

@@ -1,0 +1,244 @@
+"""The report's figures, each a PNG as base64 text for embedding: ``{"id", "title", "caption", "png"}``.
+
+Drawn from what the suite ran, so a figure whose cases are absent (or pending)
+is left out rather than drawn empty:
+
+* ``convergence_sph`` -- error against h = 1/N, log-log, for each SPH case of
+  3 or more levels, with the line C h^p of the observed order p (Celik);
+* ``convergence_fv`` -- |phi(h) - phi_ext| against h for each FV case's Nu;
+* ``nu_vs_ra`` -- FiPy Nu (finest grid and Richardson value) against Ra
+  with de Vahl Davis (1983) and the grid-converged values;
+* ``profiles`` -- FiPy centreline u(y) at x = 1/2 and v(x) at y = 1/2 on
+  each grid, with de Vahl Davis' maxima;
+* ``cost_accuracy`` -- error against wall time for every study, SPH and FiPy
+  on the same axes;
+* ``residuals`` -- the FiPy monitors (scaled residuals against sweep) of the
+  hardest case (most sweeps);
+* ``gate_margins`` -- for every judged gate, its error (or value) over its tolerance.
+"""
+from __future__ import annotations
+
+import base64
+import io
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from .. import refvalues  # noqa: E402
+from ..gates import case_runs, case_study  # noqa: E402
+
+
+def _png(fig) -> str:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
+    plt.close(fig)
+    return base64.b64encode(buf.getvalue()).decode()
+
+
+def _ok_runs(runs, case_id):
+    return [r for r in case_runs(runs, case_id) if r.ok]
+
+
+def convergence_sph(suite, runs, summary):
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = 0
+    for case in suite.cases:
+        if case.solver != "sph" or len(case.levels) < 2:
+            continue
+        rs = _ok_runs(runs, case.id)
+        metric = next((g.metric for g in case.gates if g.reference and "exact" in g.reference), None)
+        if metric is None or len(rs) < 2:
+            continue
+        h = [1.0 / r.level for r in rs]
+        e = [r.record["metrics"][metric] for r in rs]
+        line, = ax.loglog(h, e, "o-", label=f"{case.id}: {metric}")
+        st = case_study(runs, case.id, metric)
+        if st and math.isfinite(st["p"]):
+            c = e[-1] / h[-1] ** st["p"]
+            hh = [min(h), max(h)]
+            ax.loglog(hh, [c * x ** st["p"] for x in hh], "--", color=line.get_color(),
+                      label=f"  fitted slope p = {st['p']:.2f} (Celik)")
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("h = 1/N (N particles per unit length)")
+    ax.set_ylabel("error against the exact solution")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    return {"id": "convergence_sph", "title": "SPH analytic cases: convergence under h-refinement",
+            "caption": "Error against h, log-log; dashed: C h^p with the observed order p of the three finest levels.",
+            "png": _png(fig)}
+
+
+def convergence_fv(suite, runs, summary):
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = 0
+    for case in suite.cases:
+        if case.solver != "fv":
+            continue
+        st = case_study(runs, case.id, "nu_hot")
+        rs = _ok_runs(runs, case.id)
+        if not st or len(rs) < 3:
+            continue
+        h = [1.0 / r.level for r in rs]
+        d = [abs(r.record["metrics"]["nu_hot"] - st["richardson"]) / abs(st["richardson"]) for r in rs]
+        if min(d) <= 0:
+            continue
+        ax.loglog(h, d, "o-", label=f"{case.id} (p = {st['p']:.2f})")
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("h = 1/N (N cells per side)")
+    ax.set_ylabel("|Nu(h) - Nu_ext| / Nu_ext")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    return {"id": "convergence_fv", "title": "FiPy reference: grid convergence of the mean Nusselt number",
+            "caption": "Relative distance of each grid's Nu_hot from the case's Richardson value; p is Celik's observed order.",
+            "png": _png(fig)}
+
+
+def nu_vs_ra(suite, runs, summary):
+    pts = []
+    for case in suite.cases:
+        if case.solver != "fv":
+            continue
+        rs = _ok_runs(runs, case.id)
+        if not rs or "buoyancy_boussinesq" not in rs[-1].record["scene"]["effects"]:
+            continue
+        ra = rs[-1].record["scene"]["fluid"]["Ra"]
+        st = case_study(runs, case.id, "nu_hot")
+        pts.append((ra, rs[-1].record["metrics"]["nu_hot"], rs[-1].level, st["richardson"] if st else None))
+    if not pts:
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    dvd = refvalues._table("de_vahl_davis_1983")
+    rows = dvd[dvd["quantity"] == "nu_avg"]
+    ax.loglog(rows["Ra"].astype(float), rows["value"], "ks", mfc="none", ms=9, label="de Vahl Davis (1983)")
+    conv = refvalues._table("converged_boussinesq")
+    rows = conv[conv["quantity"] == "nu_avg"]
+    ax.loglog(rows["Ra"].astype(float), rows["value"], "k+", ms=11, label="grid-converged (Hortmann et al. 1990, ...)")
+    pts.sort()
+    ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o", label="FiPy, finest grid")
+    ax.loglog([p[0] for p in pts if p[3]], [p[3] for p in pts if p[3]], "x", ms=8, label="FiPy, Richardson value")
+    ax.set_xlabel("Ra")
+    ax.set_ylabel("mean Nu on the hot wall")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    return {"id": "nu_vs_ra", "title": "Boussinesq cavity: Nu against Ra",
+            "caption": "FiPy reference (this suite) against the published benchmark values (references/published).",
+            "png": _png(fig)}
+
+
+def profiles(suite, runs, summary):
+    cases = [c for c in suite.cases if c.solver == "fv" and _ok_runs(runs, c.id)
+             and "u_profile" in _ok_runs(runs, c.id)[-1].record["metrics"]
+             and "buoyancy_boussinesq" in _ok_runs(runs, c.id)[-1].record["scene"]["effects"]]
+    if not cases:
+        return None
+    fig, axes = plt.subplots(len(cases), 2, figsize=(9, 3.2 * len(cases)), squeeze=False)
+    dvd = refvalues._table("de_vahl_davis_1983")
+    for row, case in zip(axes, cases):
+        rs = _ok_runs(runs, case.id)
+        ra = rs[-1].record["scene"]["fluid"]["Ra"]
+        for r in rs:
+            m = r.record["metrics"]
+            row[0].plot(m["u_profile"], m["profile_points"], label=f"grid {r.level}")
+            row[1].plot(m["profile_points"], m["v_profile"], label=f"grid {r.level}")
+        for ax, q, swap in ((row[0], "u_max", True), (row[1], "v_max", False)):
+            sel = dvd[(dvd["quantity"] == q) & (dvd["Ra"].astype(float) == float(ra))]
+            if not sel.empty:
+                val, loc = float(sel["value"].iloc[0]), float(sel["location"].iloc[0])
+                ax.plot(*((val, loc) if swap else (loc, val)), "k*", ms=10, label=f"de Vahl Davis {q}")
+        row[0].set_xlabel("u (kappa/L)")
+        row[0].set_ylabel("y on x = 1/2")
+        row[0].set_title(f"{case.id}", fontsize=9)
+        row[1].set_xlabel("x on y = 1/2")
+        row[1].set_ylabel("v (kappa/L)")
+        for ax in row:
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    return {"id": "profiles", "title": "FiPy centreline profiles",
+            "caption": "u(x = 1/2, y) and v(x, y = 1/2) on each grid; stars: de Vahl Davis' maxima and their positions.",
+            "png": _png(fig)}
+
+
+def cost_accuracy(suite, runs, summary):
+    if not summary["cost"]:
+        return None
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for c in summary["cost"]:
+        pts = [(lv["wall_time_s"], lv["error"]) for lv in c["levels"] if lv["error"] > 0 and lv["wall_time_s"] > 0]
+        if pts:
+            ax.loglog(*zip(*pts), "o-" if c["solver"] == "sph" else "s--", label=f"{c['case']} [{c['solver']}]")
+    for target in (0.05, 0.02, 0.01):
+        ax.axhline(target, color="grey", lw=0.6, ls=":")
+    ax.set_xlabel("wall time of the run (s)")
+    ax.set_ylabel("relative error")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6)
+    return {"id": "cost_accuracy", "title": "Cost of accuracy: error against wall time",
+            "caption": "Each point a level of a study (SPH: circles, FiPy: squares); dotted lines at 5, 2 and 1 % error. "
+                       "Wall time is the solve itself (SPH: stepping loop; FiPy: SIMPLE sweeps), as recorded in result.json.",
+            "png": _png(fig)}
+
+
+def residuals(suite, runs, summary):
+    cand = [r for r in runs if r.ok and r.solver == "fv" and r.record["metrics"].get("residual_history")]
+    if not cand:
+        return None
+    r = max(cand, key=lambda x: x.record.get("sweeps", 0))
+    hist = r.record["metrics"]["residual_history"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    sweeps = [h["sweep"] for h in hist]
+    for q in ("u", "v", "mass", "energy"):
+        ax.semilogy(sweeps, [max(h[q], 1e-300) for h in hist], label=q)
+    ax.axhline(r.record["scene"]["reference"]["tolerance"], color="k", ls=":", label="tolerance")
+    ax.set_xlabel("SIMPLE sweep")
+    ax.set_ylabel("scaled residual")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    return {"id": "residuals", "title": f"Monitors of the hardest FiPy run: {r.case_id} at grid {r.level}",
+            "caption": f"Scaled residuals per sweep ({r.record.get('sweeps')} sweeps, status {r.record.get('status')}).",
+            "png": _png(fig)}
+
+
+def gate_margins(suite, runs, summary):
+    rows = []
+    for g in summary["gates"]:
+        if g["status"] == "pending" or g["value"] is None:
+            continue
+        shares = []
+        if g["rel_tolerance"] is not None and g["error"] is not None:
+            shares.append(g["error"] / g["rel_tolerance"] if g["rel_tolerance"] else math.inf)
+        if g["max"] is not None:
+            shares.append(g["value"] / g["max"] if g["max"] else (0.0 if g["value"] == 0 else math.inf))
+        if g["min"] is not None:
+            shares.append(g["min"] / g["value"] if g["value"] > 0 else math.inf)
+        if shares:
+            rows.append((g["name"], max(shares), g["status"]))
+    if not rows:
+        return None
+    fig, ax = plt.subplots(figsize=(7, 0.28 * len(rows) + 1.2))
+    names = [r[0] for r in rows]
+    vals = [min(r[1], 3.0) for r in rows]
+    ax.barh(range(len(rows)), vals, color=["tab:green" if r[2] == "pass" else "tab:red" for r in rows])
+    ax.axvline(1.0, color="k", lw=1)
+    ax.set_yticks(range(len(rows)), names, fontsize=6)
+    ax.invert_yaxis()
+    ax.set_xlabel("share of the tolerance used (1 = at the limit; bars clipped at 3)")
+    return {"id": "gate_margins", "title": "How close each gate is to its tolerance",
+            "caption": "Error over tolerance (or bound over value for a minimum); a bar past 1 is a failed gate.",
+            "png": _png(fig)}
+
+
+FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, cost_accuracy, residuals, gate_margins)
+
+
+def all_figures(suite, runs, summary) -> list[dict]:
+    return [f for f in (fn(suite, runs, summary) for fn in FIGURES) if f is not None]

@@ -1,0 +1,106 @@
+"""Solvers by name: what the harness needs of a solver, and the two it has today.
+
+A suite names a solver (``solver = "sph"``); the harness reaches it only
+through this table, never by importing a solver module itself, so a third
+solver (an adapter around another code's command line, ROADMAP item 6) is one
+more entry. Each entry gives:
+
+* ``level_key`` -- the scene key a study level sets (``resolution`` for SPH,
+  ``reference.grid`` for the FV reference);
+* ``digest()`` -- the digest of the code that decides the solver's numbers,
+  part of every run-store key (SPH: ``sph_core.jit_cache.source_digest`` and
+  the metrics modules; FV: ``references.cache.numerics_hash`` and the library
+  versions);
+* ``refuses(scene)`` -- None, or why this solver cannot run the scene yet
+  (the case is then reported "not available: <reason>");
+* ``compute(scene, threads, use_cache)`` -- the result record, i.e.
+  result.json without snapshots.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import resource
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from sphv_common.errors import SceneError
+
+HERE = Path(__file__).resolve().parent
+
+
+@dataclass(frozen=True)
+class Solver:
+    name: str
+    level_key: str
+    module: str          # "package.module" holding digest(), refuses(), compute()
+
+    def _mod(self):
+        return importlib.import_module(self.module)
+
+    def digest(self) -> str:
+        return self._mod().digest()
+
+    def refuses(self, scene: dict) -> str | None:
+        return self._mod().refuses(scene)
+
+    def compute(self, scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
+        return self._mod().compute(scene, threads=threads, use_cache=use_cache)
+
+
+SOLVERS = {
+    "sph": Solver("sph", "resolution", "verification.solvers"),
+    "fv": Solver("fv", "reference.grid", "verification.solvers_fv"),
+}
+
+
+def get(name: str) -> Solver:
+    return SOLVERS[name]
+
+
+# --- the SPH core ----------------------------------------------------------------
+
+@lru_cache(maxsize=1)
+def digest() -> str:
+    """SPH solver source digest plus the metric and exact-solution modules that turn particles into numbers."""
+    from sph_core.jit_cache import source_digest
+    h = hashlib.sha256(source_digest().encode())
+    for name in ("metrics.py", "analytic.py"):
+        h.update((HERE / name).read_bytes())
+    return "sph-" + h.hexdigest()[:16]
+
+
+def refuses(scene: dict) -> str | None:
+    from sph_core.parameters import check_effects
+    try:
+        check_effects(scene)
+    except SceneError as err:
+        return str(err)
+    return None
+
+
+def compute(scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
+    """Run the scene with ``sph_core.run`` (no snapshots) and add the case's metrics."""
+    from sph_core import run
+
+    from . import metrics
+
+    t0 = time.perf_counter()
+    outcome = run(scene, threads=threads)
+    res = outcome.result
+    res["metrics"] = metrics.compute(scene, outcome.fields, res)
+    res["total_s"] = time.perf_counter() - t0
+    res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    return json.loads(json.dumps(res, default=_plain))
+
+
+def _plain(obj):
+    import numpy as np
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    return str(obj)

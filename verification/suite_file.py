@@ -1,0 +1,186 @@
+"""Read a suite file (TOML): the cases of a verification run, their references and gates.
+
+A suite is data, never code. Its format (``verification/suites/quick.toml``
+is the worked example)::
+
+    name = "quick"
+    description = "..."
+    records = "../records/quick"   # optional: tracked folder of committed result records
+
+    [[case]]
+    id = "sph.conduction"           # unique; gates are named "<id>/<gate>"
+    scene = "conduction"            # shipped scene name or a path relative to the suite file
+    solver = "sph"                  # a name in verification.solvers.SOLVERS, never an import
+    set = ["run.t_end=0.05"]        # scene overrides (KEY=VALUE), optional
+    levels = [20, 40, 80]           # resolutions (SPH particles per length) or grids (FV cells per side)
+    metrics = ["l2_rel_error"]      # recorded, tabulated and, with >= 3 levels, studied (order, GCI)
+
+      [[case.gate]]
+      metric = "l2_rel_error"
+      of = "value"                  # value | order | richardson | gci
+      at = 80                       # a level, "finest" (default) or "all" (of = "value" only)
+      reference = { exact = "..." } # or { table = "de_vahl_davis_1983", Ra = 1e4, quantity = "nu_avg" }
+                                    # or { case = "fv.x", of = "richardson" | "value" } or { value = 1.0, source = "..." }
+      tolerance = 0.005             # |value - reference| / |reference| <= tolerance, or
+      max = 0.01                    # bounds on the value itself (min = ... likewise)
+      reason = "why this tolerance" # required
+
+Every gate must state ``reason``; a reference must name its source (a table
+row carries the source column of ``references/published/*.csv``). Bad input
+raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
+"""
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sphv_common.errors import SceneError
+from sphv_common.shipped import resolve_scene_path
+
+SUITE_DIR = Path(__file__).resolve().parent / "suites"
+GATE_KINDS = ("value", "order", "richardson", "gci")
+REFERENCE_KINDS = ("exact", "table", "case", "value")
+
+
+@dataclass
+class Gate:
+    name: str
+    metric: str
+    of: str
+    at: object              # int level, "finest" or "all"
+    reason: str
+    reference: dict | None = None
+    tolerance: float | None = None
+    min: float | None = None
+    max: float | None = None
+
+
+@dataclass
+class Case:
+    id: str
+    scene: Path
+    solver: str
+    levels: list
+    metrics: list
+    overrides: list = field(default_factory=list)
+    title: str = ""
+    gates: list = field(default_factory=list)
+
+
+@dataclass
+class Suite:
+    name: str
+    description: str
+    path: Path
+    cases: list
+    records: Path | None = None
+
+    def case(self, case_id: str) -> Case:
+        return next(c for c in self.cases if c.id == case_id)
+
+
+def suite_path(name_or_path: str) -> Path:
+    """``quick`` / ``full`` / ``smoke`` name the shipped suites; anything else is a file."""
+    p = Path(name_or_path)
+    if p.suffix != ".toml" and len(p.parts) == 1 and (SUITE_DIR / f"{p.name}.toml").exists():
+        return SUITE_DIR / f"{p.name}.toml"
+    return p
+
+
+def _need(table: dict, key: str, where: str, kind=None):
+    if key not in table:
+        raise SceneError(f"{where}.{key}", "missing")
+    val = table[key]
+    if kind is not None and not isinstance(val, kind):
+        raise SceneError(f"{where}.{key}", f"expected {kind.__name__ if isinstance(kind, type) else kind}, got {val!r}")
+    return val
+
+
+def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
+    known = {"name", "metric", "of", "at", "reason", "reference", "tolerance", "min", "max"}
+    for key in raw:
+        if key not in known:
+            raise SceneError(f"{where}.{key}", "unknown key; accepted: " + ", ".join(sorted(known)))
+    metric = _need(raw, "metric", where, str)
+    of = raw.get("of", "value")
+    if of not in GATE_KINDS:
+        raise SceneError(f"{where}.of", f"expected one of {', '.join(GATE_KINDS)}, got {of!r}")
+    reason = _need(raw, "reason", where, str)
+    if not reason.strip():
+        raise SceneError(f"{where}.reason", "a gate states the reason for its tolerance")
+    at = raw.get("at", "finest")
+    if at not in ("finest", "all") and at not in case.levels:
+        raise SceneError(f"{where}.at", f"expected 'finest', 'all' or one of the levels {case.levels}, got {at!r}")
+    if of != "value" and at != "finest":
+        raise SceneError(f"{where}.at", f"a gate of {of!r} spans the levels; leave 'at' out")
+    if of in ("order", "richardson", "gci") and len(case.levels) < 3:
+        raise SceneError(f"{where}.of", f"{of!r} needs 3 or more levels, the case has {len(case.levels)}")
+    ref = raw.get("reference")
+    if ref is not None:
+        if not isinstance(ref, dict) or not (set(ref) & set(REFERENCE_KINDS)):
+            raise SceneError(f"{where}.reference", "expected a table with one of " + ", ".join(REFERENCE_KINDS))
+        if "value" in ref and "source" not in ref:
+            raise SceneError(f"{where}.reference.source", "missing; a reference value names its source")
+    tol = raw.get("tolerance")
+    lo, hi = raw.get("min"), raw.get("max")
+    if tol is not None and (ref is None or "exact" in ref):
+        raise SceneError(f"{where}.tolerance", "a relative tolerance needs a reference with a value (table, case or value)")
+    if tol is None and lo is None and hi is None:
+        raise SceneError(f"{where}", "a gate needs 'tolerance' (with a reference) or 'min'/'max'")
+    for key, val in (("tolerance", tol), ("min", lo), ("max", hi)):
+        if val is not None and (isinstance(val, bool) or not isinstance(val, (int, float))):
+            raise SceneError(f"{where}.{key}", f"expected a number, got {val!r}")
+    name = raw.get("name") or f"{metric}:{of}" + (f"@{at}" if of == "value" else "")
+    return Gate(name=f"{case.id}/{name}", metric=metric, of=of, at=at, reason=reason.strip(), reference=ref,
+                tolerance=None if tol is None else float(tol),
+                min=None if lo is None else float(lo), max=None if hi is None else float(hi))
+
+
+def load_suite(name_or_path: str) -> Suite:
+    """Read and check a suite file; raises SceneError naming the bad key."""
+    from .solvers import SOLVERS
+
+    path = suite_path(name_or_path)
+    try:
+        raw = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise SceneError(str(path), "no such suite file (shipped: quick, full, smoke)") from None
+    except tomllib.TOMLDecodeError as err:
+        raise SceneError(str(path), f"not valid TOML ({err})") from None
+    cases, seen = [], set()
+    for i, rc in enumerate(raw.get("case", [])):
+        where = f"case[{i}]"
+        cid = _need(rc, "id", where, str)
+        where = f"case {cid!r}"
+        if cid in seen:
+            raise SceneError(f"{where}.id", "listed twice")
+        seen.add(cid)
+        solver = _need(rc, "solver", where, str)
+        if solver not in SOLVERS:
+            raise SceneError(f"{where}.solver", f"unknown solver {solver!r}; accepted: {', '.join(SOLVERS)}")
+        levels = _need(rc, "levels", where, list)
+        if not levels or any(isinstance(v, bool) or not isinstance(v, int) or v < 2 for v in levels) \
+                or len(set(levels)) != len(levels):
+            raise SceneError(f"{where}.levels", f"expected distinct integers >= 2, got {levels!r}")
+        scene = str(_need(rc, "scene", where, str))
+        scene_path = resolve_scene_path(scene)
+        if not scene_path.exists():
+            scene_path = (path.parent / scene).resolve()
+        if not scene_path.exists():
+            raise SceneError(f"{where}.scene", f"no such scene {scene!r}")
+        case = Case(id=cid, scene=scene_path, solver=solver, levels=sorted(levels),
+                    metrics=list(rc.get("metrics", [])), overrides=list(rc.get("set", [])),
+                    title=rc.get("title", ""))
+        case.gates = [_gate(g, case, j, f"{where}.gate[{j}]") for j, g in enumerate(rc.get("gate", []))]
+        cases.append(case)
+    if not cases:
+        raise SceneError(str(path), "the suite lists no [[case]]")
+    for case in cases:
+        for g in case.gates:
+            other = (g.reference or {}).get("case")
+            if other is not None and other not in seen:
+                raise SceneError(f"gate {g.name!r}.reference.case", f"no case {other!r} in this suite")
+    records = raw.get("records")
+    return Suite(name=raw.get("name", path.stem), description=raw.get("description", ""), path=path,
+                 cases=cases, records=(path.parent / records).resolve() if records else None)

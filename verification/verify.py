@@ -1,0 +1,57 @@
+"""``sphv verify``: run a suite through the store and an executor, judge its gates, write the report.
+
+Exit status: 0 when every gate passes (pending gates included, see
+``verification.gates``), 1 when any fails -- the last lines of the output
+name each failed gate --, 2 on bad input (an unknown suite, a bad case key).
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from sphv_common.provenance import code_version
+
+from . import gates as gates_mod
+from .executor import make_executor
+from .harness import execute, plan
+from .store import RunStore
+from .suite_file import load_suite
+
+
+def run_suite(suite, executor, store: RunStore, force: bool = False, log=print):
+    """(runs, gates) of ``suite``."""
+    runs = plan(suite)
+    execute(suite, runs, executor, store, force=force, log=log)
+    return runs, gates_mod.evaluate(suite, runs)
+
+
+def main(args) -> int:
+    from .report import write_report
+
+    t0 = time.perf_counter()
+    suite = load_suite(args.suite)
+    if args.jobs < 1:
+        from sphv_common.errors import SceneError
+        raise SceneError("--jobs", f"expected an integer >= 1, got {args.jobs}")
+    store = RunStore(args.store) if args.store else RunStore()
+    print(f"sphv verify: suite {suite.name!r} ({suite.path}), {len(suite.cases)} cases, store {store.root}",
+          flush=True)
+    executor = make_executor(args.jobs, args.scheduler, threads=args.threads)
+    runs, gates = run_suite(suite, executor, store, force=args.force, log=lambda s: print(s, flush=True))
+    if args.strict:
+        for g in gates:
+            if g["status"] == "pending":
+                g["status"], g["note"] = "fail", "pending counted as failed (--strict): " + g["note"]
+    out = Path(args.out) if args.out else Path("reports") / ("verify" if suite.name == "quick" else f"verify-{suite.name}")
+    summary = write_report(out, suite, runs, gates, elapsed_s=time.perf_counter() - t0)
+    counts = summary["counts"]
+    print(f"\nreport: {out / 'index.html'}  ({out / 'report.md'}, {out / 'summary.json'})")
+    print(f"code version {code_version()}; {time.perf_counter() - t0:.1f} s")
+    print(f"{counts['pass']} passed, {counts['fail']} failed, {counts['pending']} pending (not available yet)")
+    failed = [g for g in gates if g["status"] == "fail"]
+    for g in failed:
+        shown = "n/a" if g["value"] is None else f"{g['value']:.6g}"
+        print(f"FAILED {g['name']}: value {shown}, needs {g['tolerance']}"
+              + (f" of {g['reference']:.6g}" if g["reference"] is not None else "")
+              + (f" ({g['note']})" if g["note"] else ""))
+    return 1 if failed else 0
