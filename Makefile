@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: verify test bench clean
+.PHONY: verify verify-full test bench clean browser
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -13,10 +13,21 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 verify: $(STAMP)
-	$(VENV)/bin/sphv verify
+	$(VENV)/bin/sphv verify --suite quick --out reports/verify
+
+# The full suite: every accuracy goal at its resolution; long runs come from verification/records/full.
+verify-full: $(STAMP)
+	$(VENV)/bin/sphv verify --suite full --out reports/verify-full
+
+# Headless Chromium for the report test: installed from Debian only in CI, as root, within 5 minutes;
+# otherwise that test skips and says why.
+browser:
+	@command -v chromium >/dev/null 2>&1 || { [ "$${CI:-}" = true ] && [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1 \
+	  && timeout 300 sh -c 'apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium' >/dev/null 2>&1 \
+	  || echo "make test: no chromium (the report screenshot test will skip)"; }
 
 # pytest exits 5 when it collects no test: say so, and fail.
-test: $(STAMP)
+test: $(STAMP) browser
 	@$(PY) -m pytest -q; rc=$$?; \
 	if [ $$rc -eq 5 ]; then echo "make test: pytest collected no tests (exit 5)" >&2; fi; \
 	exit $$rc

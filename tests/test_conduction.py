@@ -1,12 +1,14 @@
 """Must show 1: conduction in a walled square against its double Fourier series.
 
 Goal (issue): observed order >= 1.5 over 20/40/80 particles per side and
-relative L2 error <= 1 % at 80. The order is the least-squares slope of
-log(error) against log(dx) over the three resolutions.
+relative L2 error <= 1 % at 80. The order is Celik et al.'s (2008) observed
+order of the error over the three resolutions (``verification.studies``, the
+project's one implementation).
 """
 import numpy as np
 
 from sph_core.simulation import Simulation
+from verification.studies import study
 
 from .conftest import run_case, scene
 
@@ -14,7 +16,7 @@ from .conftest import run_case, scene
 def test_observed_order_and_error_at_80():
     res = np.array([20, 40, 80])
     err = np.array([run_case("conduction", f"resolution={r}")[0]["metrics"]["l2_rel_error"] for r in res])
-    order = np.polyfit(np.log(1.0 / res), np.log(err), 1)[0]
+    order = study(res.tolist(), err.tolist())["p"]
     print(f"conduction L2 errors {dict(zip(res.tolist(), err.tolist()))}, observed order {order:.3f}")
     assert order >= 1.5
     assert err[-1] <= 0.01

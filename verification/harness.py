@@ -6,8 +6,9 @@ For each case and level the scene is loaded with the case's overrides and
 1. the run store (``verification.store.RunStore``) under
    ``run_key(solver, scene_hash, level, digest)`` -- unless ``force``;
 2. the suite's committed records, if it has a ``records`` folder: a fresh
-   record is used as it is, a stale one (code digest changed) is used and
-   marked stale -- unless ``force``;
+   record is used as it is; a stale one (code digest changed) is used and
+   marked stale when the suite says ``stale = "report"`` (the full suite:
+   hours of runs), recomputed when it says ``"recompute"`` -- unless ``force``;
 3. otherwise it is computed by the executor, and the result is put in the
    store (and, for a suite with records, the records folder) as soon as it
    comes back, so a suite killed part-way recomputes only what had not finished.
@@ -86,7 +87,7 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
                 continue
             if records is not None:
                 rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest)
-                if rec is not None:
+                if rec is not None and not (state == "stale" and suite.stale == "recompute"):
                     run.record, run.source, run.stale = rec, "record", state == "stale"
                     if run.stale:
                         run.note = "stale record: computed with another code digest (--force recomputes)"
@@ -108,7 +109,7 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
         run.record, run.source = result, "computed"
         if run.ok:
             store.put(run.key, result)
-            if records is not None:
+            if records is not None and (suite.record_solvers is None or run.solver in suite.record_solvers):
                 records.put(run.case_id, run.level, run.key, result)
         log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: {result.get('status')}, "
             f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"

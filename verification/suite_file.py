@@ -5,7 +5,10 @@ is the worked example)::
 
     name = "quick"
     description = "..."
-    records = "../records/quick"   # optional: tracked folder of committed result records
+    records = "../records/full"    # optional: tracked folder of committed result records
+    stale = "report"               # a stale record (code digest changed): "report" it (marked stale)
+                                   # or "recompute" it; --force recomputes everything
+    record_solvers = ["fv"]        # optional: which solvers' runs are written to the records (default all)
 
     [[case]]
     id = "sph.conduction"           # unique; gates are named "<id>/<gate>"
@@ -75,6 +78,8 @@ class Suite:
     path: Path
     cases: list
     records: Path | None = None
+    stale: str = "report"
+    record_solvers: list | None = None
 
     def case(self, case_id: str) -> Case:
         return next(c for c in self.cases if c.id == case_id)
@@ -182,5 +187,9 @@ def load_suite(name_or_path: str) -> Suite:
             if other is not None and other not in seen:
                 raise SceneError(f"gate {g.name!r}.reference.case", f"no case {other!r} in this suite")
     records = raw.get("records")
+    stale = raw.get("stale", "report")
+    if stale not in ("report", "recompute"):
+        raise SceneError("stale", f"expected 'report' or 'recompute', got {stale!r}")
     return Suite(name=raw.get("name", path.stem), description=raw.get("description", ""), path=path,
-                 cases=cases, records=(path.parent / records).resolve() if records else None)
+                 cases=cases, records=(path.parent / records).resolve() if records else None, stale=stale,
+                 record_solvers=raw.get("record_solvers"))

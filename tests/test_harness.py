@@ -1,0 +1,190 @@
+"""The verification harness on a tiny suite: suite files, run store, pending cases, a failing gate,
+Dask against local, a suite killed with SIGKILL and restarted."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from sphv_common.errors import SceneError
+from verification import store as store_mod
+from verification.executor import LocalExecutor
+from verification.store import RunStore
+from verification.suite_file import load_suite
+from verification.verify import run_suite
+
+ROOT = Path(__file__).resolve().parent.parent
+
+TINY = '''
+name = "tiny"
+[[case]]
+id = "sph.conduction"
+scene = "conduction"
+solver = "sph"
+set = ["run.t_end={t_end}"]
+levels = {levels}
+metrics = ["l2_rel_error"]
+  [[case.gate]]
+  metric = "l2_rel_error"
+  max = 0.05
+  reference = {{ exact = "double Fourier series" }}
+  reason = "a loose bound for the test: the coarse runs measure 1.5e-2 at 16 per side"
+  [[case.gate]]
+  metric = "l2_rel_error"
+  of = "order"
+  min = 1.0
+  reason = "the scheme is second order; 1 is a loose floor for the test"
+[[case]]
+id = "sph.cavity"
+scene = "cavity_boussinesq"
+solver = "sph"
+levels = [10]
+metrics = ["nu_hot"]
+  [[case.gate]]
+  metric = "nu_hot"
+  reference = {{ table = "converged_boussinesq", Ra = 1e4, quantity = "nu_avg" }}
+  tolerance = 0.01
+  reason = "issue #8 goal; here only to show a pending case"
+'''
+
+
+def _tiny(tmp_path, levels=(8, 12, 16), t_end=0.01):
+    path = tmp_path / "tiny.toml"
+    path.write_text(TINY.format(levels=list(levels), t_end=t_end))
+    return path
+
+
+def _sphv(*args, env=None):
+    e = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1", **(env or {}))
+    return subprocess.run([sys.executable, "-m", "verification", *args], capture_output=True, text=True, env=e,
+                          cwd=ROOT)
+
+
+def test_shipped_suites_load_and_every_gate_has_reason_and_source():
+    for name in ("quick", "full", "smoke"):
+        suite = load_suite(name)
+        for case in suite.cases:
+            for g in case.gates:
+                assert g.reason
+                if g.reference and "table" in g.reference:
+                    from verification.refvalues import table_row
+                    row = table_row(g.reference)
+                    assert row["source"] and row["value"] > 0
+    quick = load_suite("quick")
+    assert sum(len(c.gates) for c in quick.cases) >= 20
+
+
+@pytest.mark.parametrize("bad, words", [
+    ('reason = ""', "states the reason"),
+    ('solver = "pysph"', "unknown solver 'pysph'"),
+    ('of = "slope"', "expected one of value, order"),
+])
+def test_bad_suite_names_the_key(tmp_path, bad, words):
+    text = TINY.format(levels=[8, 12, 16], t_end=0.01)
+    key = bad.split(" = ")[0]
+    lines = text.splitlines()
+    i = next(i for i, ln in enumerate(lines) if ln.strip().startswith(key + " ="))
+    lines[i] = "  " + bad
+    path = tmp_path / "bad.toml"
+    path.write_text("\n".join(lines))
+    with pytest.raises(SceneError, match=words):
+        load_suite(str(path))
+    proc = _sphv("verify", "--suite", str(path), "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+
+
+def test_store_reuse_damage_force_and_pending(tmp_path):
+    suite = load_suite(str(_tiny(tmp_path)))
+    store = RunStore(tmp_path / "store")
+    runs, gates = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
+    assert [r.source for r in runs] == ["computed"] * 3 + ["pending"]
+    by = {g["name"]: g for g in gates}
+    assert by["sph.conduction/l2_rel_error:order"]["status"] == "pass"
+    pend = by["sph.cavity/nu_hot:value@finest"]
+    assert pend["status"] == "pending" and pend["note"].startswith("not available: effects:")
+    assert "Hortmann" in pend["reference_source"]
+    # second run: everything from the store, same numbers
+    runs2, gates2 = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
+    assert [r.source for r in runs2[:3]] == ["store"] * 3
+    assert [g["value"] for g in gates2] == [g["value"] for g in gates]
+    # a damaged entry (one byte changed, checksum no longer matches) is recomputed, never reported
+    path = store.path(runs[1].key)
+    text = path.read_text()
+    path.write_text(text.replace('"l2_rel_error": 0.', '"l2_rel_error": 9.', 1))
+    assert store.get(runs[1].key)[1] == "damaged"
+    logs = []
+    runs3, gates3 = run_suite(suite, LocalExecutor(1), store, log=logs.append)
+    assert [r.source for r in runs3[:3]] == ["store", "computed", "store"]
+    assert any("damaged" in s for s in logs)
+    assert [g["value"] for g in gates3] == [g["value"] for g in gates]
+    runs4, _ = run_suite(suite, LocalExecutor(1), store, force=True, log=lambda s: None)
+    assert [r.source for r in runs4[:3]] == ["computed"] * 3
+
+
+def test_a_result_moved_past_its_tolerance_fails_and_exit_1_names_it(tmp_path):
+    suite_path = _tiny(tmp_path)
+    store_dir = tmp_path / "store"
+    proc = _sphv("verify", "--suite", str(suite_path), "--out", str(tmp_path / "ok"), "--store", str(store_dir))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    summary = json.loads((tmp_path / "ok" / "summary.json").read_text())
+    finest = next(r for r in summary["gates"][0]["runs"] if r["level"] == 16)
+    # move the finest result past its bound (0.05), with a valid checksum: the store serves it as is
+    store = RunStore(store_dir)
+    entry = next(p for p in store_dir.rglob("*.json") if json.loads(p.read_text())["record"]["scene_hash"]
+                 == finest["scene_hash"])
+    key = json.loads(entry.read_text())["key"]
+    rec, _ = store.get(key)
+    rec["metrics"]["l2_rel_error"] = 0.06
+    store.put(key, rec)
+    proc = _sphv("verify", "--suite", str(suite_path), "--out", str(tmp_path / "bad"), "--store", str(store_dir))
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    last = proc.stdout.strip().splitlines()[-1]
+    assert last.startswith("FAILED sph.conduction/l2_rel_error:value@finest: value 0.06")
+    assert "1 failed" in proc.stdout
+    bad = json.loads((tmp_path / "bad" / "summary.json").read_text())
+    assert not bad["passed"] and bad["counts"]["fail"] == 1
+
+
+def test_dask_local_cluster_gives_the_local_results(tmp_path):
+    from distributed import Client, LocalCluster
+
+    from verification.executor import DaskExecutor
+
+    suite = load_suite(str(_tiny(tmp_path, levels=(8, 10, 12))))
+    local, gl = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "a"), log=lambda s: None)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        dask, gd = run_suite(suite, DaskExecutor(client), RunStore(tmp_path / "b"), log=lambda s: None)
+    assert [r.source for r in dask[:3]] == ["computed"] * 3
+    for a, b in zip(local, dask):
+        assert a.scene_hash == b.scene_hash and a.key == b.key
+        if a.record is not None:
+            assert a.record["metrics"] == b.record["metrics"]       # bit for bit
+            assert a.record["steps"] == b.record["steps"]
+    assert [(g["name"], g["status"], g["value"]) for g in gl] == [(g["name"], g["status"], g["value"]) for g in gd]
+
+
+def test_sigkill_part_way_then_restart_recomputes_only_the_unfinished(tmp_path):
+    suite_path = _tiny(tmp_path, levels=(30, 40, 50), t_end=0.05)
+    store_dir = tmp_path / "store"
+    args = [sys.executable, "-m", "verification", "verify", "--suite", str(suite_path), "--out", str(tmp_path / "o"),
+            "--store", str(store_dir)]
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(store_dir.rglob("*.json")):
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    done = len(list(store_dir.rglob("*.json")))
+    assert 1 <= done < 3, "the kill should land part-way"
+    again = _sphv("verify", "--suite", str(suite_path), "--out", str(tmp_path / "o"), "--store", str(store_dir))
+    assert again.returncode == 0, again.stdout + again.stderr
+    assert f"{done} from the store" in again.stdout and f"{3 - done} to compute" in again.stdout
+    assert again.stdout.count(": ok,") == 3 - done
