@@ -149,6 +149,16 @@ def test_a_result_moved_past_its_tolerance_fails_and_exit_1_names_it(tmp_path):
     assert not bad["passed"] and bad["counts"]["fail"] == 1
 
 
+def test_worker_processes_give_the_in_process_results(tmp_path):
+    suite = load_suite(str(_tiny(tmp_path, levels=(8, 10, 12))))
+    serial, gs = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "a"), log=lambda s: None)
+    pool, gp = run_suite(suite, LocalExecutor(jobs=2), RunStore(tmp_path / "b"), log=lambda s: None)
+    for a, b in zip(serial, pool):
+        if a.record is not None:
+            assert a.record["metrics"] == b.record["metrics"] and b.record["threads"] == 1
+    assert [g["value"] for g in gs] == [g["value"] for g in gp]
+
+
 def test_dask_local_cluster_gives_the_local_results(tmp_path):
     from distributed import Client, LocalCluster
 
@@ -188,3 +198,27 @@ def test_sigkill_part_way_then_restart_recomputes_only_the_unfinished(tmp_path):
     assert again.returncode == 0, again.stdout + again.stderr
     assert f"{done} from the store" in again.stdout and f"{3 - done} to compute" in again.stdout
     assert again.stdout.count(": ok,") == 3 - done
+
+
+def test_shipped_scenes_by_name_and_listed():
+    from sphv_common.scene import load_scene
+    from sphv_common.shipped import shipped_names
+
+    assert load_scene("taylor_green")["name"] == "taylor_green"
+    with pytest.raises(SceneError, match="no such scene file"):
+        load_scene("no_such_scene")
+    proc = _sphv("scenes")
+    assert proc.returncode == 0
+    for name in shipped_names():
+        assert name in proc.stdout
+    assert "effects: conduction, fixed_temperature_walls" in proc.stdout
+
+
+def test_converge_command_reports_order_and_gci(tmp_path):
+    proc = _sphv("converge", "conduction", "--levels", "8,12,16", "--set", "run.t_end=0.01",
+                 "--metric", "l2_rel_error", "--store", str(tmp_path / "s"))
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("l2_rel_error"))
+    assert float(line.split()[4]) > 1.0          # observed order (Celik) of the error
+    proc = _sphv("converge", "cavity_boussinesq", "--levels", "10,20,40", "--store", str(tmp_path / "s"))
+    assert proc.returncode == 2 and "not available" in proc.stdout
