@@ -222,3 +222,26 @@ def test_converge_command_reports_order_and_gci(tmp_path):
     assert float(line.split()[4]) > 1.0          # observed order (Celik) of the error
     proc = _sphv("converge", "cavity_boussinesq", "--levels", "10,20,40", "--store", str(tmp_path / "s"))
     assert proc.returncode == 2 and "not available" in proc.stdout
+
+
+def test_committed_records_fresh_then_stale_when_the_digest_changes(tmp_path):
+    path = _tiny(tmp_path)
+    path.write_text('records = "rec"\n' + path.read_text())
+    suite = load_suite(str(path))
+    run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "s1"), log=lambda s: None)
+    recs = sorted((tmp_path / "rec" / "sph.conduction").glob("*.json"))
+    assert [p.stem for p in recs] == ["12", "16", "8"]
+    # a fresh clone: empty store, records as committed -> nothing computed
+    runs, gates = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "s2"), log=lambda s: None)
+    assert [(r.source, r.stale) for r in runs[:3]] == [("record", False)] * 3
+    # the code changed since the record was computed: reported, marked stale, not recomputed
+    entry = json.loads(recs[0].read_text())
+    entry["record"]["harness"]["digest"] = "sph-0000000000000000"
+    store_mod._write_entry(recs[0], entry["key"], entry["record"])
+    runs, gates = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "s3"), log=lambda s: None)
+    assert [r.stale for r in runs[:3]] == [False, True, False]
+    order = next(g for g in gates if g["name"].endswith("order"))
+    assert "stale" in order["note"] and order["status"] == "pass"
+    runs, _ = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "s4"), force=True, log=lambda s: None)
+    assert [r.source for r in runs[:3]] == ["computed"] * 3
+    assert json.loads(recs[0].read_text())["record"]["harness"]["digest"] != "sph-0000000000000000"

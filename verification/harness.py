@@ -54,6 +54,11 @@ class Run:
                 "wall_time_s": rec.get("wall_time_s"), "note": self.note}
 
 
+def _records_for(suite, records, run) -> bool:
+    """Whether this run's result belongs in the suite's committed records."""
+    return records is not None and (suite.record_solvers is None or run.solver in suite.record_solvers)
+
+
 def plan(suite) -> list[Run]:
     """Every run of the suite, its scene resolved and hashed (SceneError on a bad scene or override)."""
     runs = []
@@ -84,6 +89,9 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
                 log(f"  damaged store entry for {run.case_id}@{run.level}: recomputing")
             if rec is not None:
                 run.record, run.source = rec, "store"
+                if _records_for(suite, records, run) and records.get(run.case_id, run.level, run.scene_hash,
+                                                                     run.digest)[1] != "fresh":
+                    records.put(run.case_id, run.level, run.key, rec)     # the records follow the store
                 continue
             if records is not None:
                 rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest)
@@ -109,7 +117,7 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
         run.record, run.source = result, "computed"
         if run.ok:
             store.put(run.key, result)
-            if records is not None and (suite.record_solvers is None or run.solver in suite.record_solvers):
+            if _records_for(suite, records, run):
                 records.put(run.case_id, run.level, run.key, result)
         log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: {result.get('status')}, "
             f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"
