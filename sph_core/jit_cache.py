@@ -25,6 +25,8 @@ def source_digest() -> str:
     ``SPHV_FASTMATH`` setting (:mod:`.fastmath`), which changes the compiled code too."""
     h = hashlib.sha256(f"SPHV_FASTMATH={os.environ.get('SPHV_FASTMATH', '')}".encode())
     for path in sorted(PACKAGE.rglob("*.py")):
+        if "__pycache__" in path.parts:   # the generated passes live there (sph_core.assembly)
+            continue
         h.update(path.relative_to(PACKAGE).as_posix().encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]

@@ -98,11 +98,7 @@ class RunOutcome:
 
 
 def _restore(sim: Simulation, fields: dict[str, np.ndarray], meta: dict) -> None:
-    f = sim.fluid
-    for name, arr in fields.items():
-        setattr(f, name, np.array(arr))
-    sim.t, sim.step_count = meta["t"], meta["steps"]
-    sim._sort_fluid()   # the rates were saved with the state: no re-evaluation, so resuming is exact
+    sim.restore(fields, meta["t"], meta["steps"])
 
 
 def _next_event(every: float, t: float) -> float:
@@ -149,10 +145,10 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     fields = sim.in_original_order()
     if out is not None and stop.signum is not None:
         # no snapshot: the resumed run then writes exactly the snapshots an uninterrupted one does
-        write_checkpoint(out, fields, sim.t, sim.step_count, shash, snapshots)
+        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots)
     elif out is not None:
         write_snapshot(out, snapshots, sim.t, fields)
-        write_checkpoint(out, fields, sim.t, sim.step_count, shash, snapshots + 1)
+        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots + 1)
     steps = sim.step_count - steps0
     result = {
         "solver": "sph",
@@ -199,7 +195,7 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
             next_out = _next_event(runc["output_every"], sim.t)
         if sim.t >= next_ckpt * (1 - 1e-12):
             if out is not None:
-                write_checkpoint(out, sim.in_original_order(), sim.t, sim.step_count, shash, snapshots)
+                write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots)
             next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
         if bar is not None:
             bar[0].update(bar[1], completed=sim.t)

@@ -181,12 +181,14 @@ class Simulation:
         self.mirror_points = (w.mx[morder], w.my[morder], mstart, None)
         fit_fields, self.ghosts = ghost_rules(w, self.cfg, self.scene)
         self.fit_fields = list(fit_fields)
-        self.ghost_fallback = np.array([fit_fields[k] for k in self.fit_fields]).reshape(len(fit_fields), -1)[:, morder]
+        self.ghost_fallback = np.array([fit_fields[k][morder] for k in self.fit_fields]).reshape(len(fit_fields), w.n)
 
     def _sort_fluid(self, derived: bool = True):
         """Reorder the fluid by cell and rebuild the neighbour lists; ``derived=False``
         skips the fields the next evaluation recomputes."""
         f, radius = self.fluid, SUPPORT * self.h_max()
+        if radius > min(self.grid.cx, self.grid.cy):
+            self._regrid(radius)
         order, self.start = sort_by_cell(f.x, f.y, self.grid, f.pid)
         f.permute(order, derived)
         fluid_set = (f.x, f.y, self.start, f.h)
@@ -199,6 +201,17 @@ class Simulation:
                 self.dummy_nbrs.build(self.grid, radius, wall_set, fluid_set, False)
             if self.ghosts:
                 self.mirror_nbrs.build(self.grid, radius, self.mirror_points, fluid_set, False)
+
+    def _regrid(self, radius: float) -> None:
+        """Cells no smaller than ``radius`` (a per-particle h grew past the cells), walls sorted again."""
+        lay = self.layout
+        try:
+            self.grid = CellGrid.covering(lay.lo, lay.hi, radius, lay.periodic)
+        except ValueError as err:
+            raise SceneError("numerics.h_over_dx", f"the largest smoothing length: {err}") from None
+        self.grid_params = self.grid.params
+        self.ipx, self.ipy = inverse_periods(self.grid)
+        self._sort_walls()
 
     def h_max(self) -> float:
         """The largest smoothing length (cells and wall layers are sized from it)."""
@@ -295,6 +308,22 @@ class Simulation:
         """Every existing fluid field, reordered by particle id."""
         order = np.argsort(self.fluid.pid, kind="stable")
         return {k: v[order] for k, v in self.fluid.arrays().items()}
+
+    def checkpoint_arrays(self) -> dict[str, np.ndarray]:
+        """Every array the next step reads: the fluid's (in id order) and, as ``walls.NAME``, the
+        dummies' (in their fixed cell order), so a restored run continues bit for bit."""
+        out = self.in_original_order()
+        if self.walls is not None:
+            out.update({f"walls.{k}": v for k, v in self.walls.arrays().items()})
+        return out
+
+    def restore(self, arrays: dict[str, np.ndarray], t: float, steps: int) -> None:
+        """Take the state of :meth:`checkpoint_arrays`; the rates were saved with it, so no re-evaluation."""
+        for name, arr in arrays.items():
+            owner, _, field = name.rpartition(".")
+            setattr(self.walls if owner == "walls" else self.fluid, field, np.array(arr))
+        self.t, self.step_count = t, steps
+        self._sort_fluid()
 
     def explain(self) -> str:
         """The stages of one evaluation and the terms compiled into each pass."""

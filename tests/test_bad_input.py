@@ -94,7 +94,7 @@ CASES = [
     # output that cannot be written
     ("run-out", lambda d: ["run", COND, "--out", FORBIDDEN], "--out"),
     ("reference-out", lambda d: ["reference", BOUS, "--out", FORBIDDEN], "--out"),
-    ("verify-reports", lambda d: ["verify", "--reports", FORBIDDEN], "--reports"),
+    ("verify-out", lambda d: ["verify", "--out", FORBIDDEN], "--out"),
     ("bench-json", lambda d: ["bench", "--json", FORBIDDEN + "/bench.json"], "--json"),
     # too large for the machine
     ("run-too-large", lambda d: ["run", COND, "--set", "resolution=1000000000"], "resolution"),

@@ -79,7 +79,7 @@ def test_neighbour_lists_match_brute_force_and_grow_when_short():
             (sim.wall_nbrs, (sim.walls.x, sim.walls.y, sim.wall_start, False)),
             (NeighbourLists(f.n, 1), (f.x, f.y, sim.start, True))]:
         if nl.nbr.shape[1] == 1:
-            nl.build(sim.grid, radius, f.x, f.y, sim.start, sx, sy, sstart, self_set)
+            nl.build(sim.grid, radius, (f.x, f.y, sim.start, None), (sx, sy, sstart, None), self_set)
             assert nl.nbr.shape[1] >= nl.cnt.max() > 1
         want = _brute_pairs(f.x, f.y, sx, sy, radius, periods, self_set)
         got = [set(nl.nbr[a, :nl.cnt[a]].tolist()) for a in range(f.n)]

@@ -7,7 +7,7 @@ extrapolated from the fluid particles f around it (Adami et al. 2012, eqs. 22-28
     p_d = [ sum_f p_f W_df + sum_f rho_f (b_f - a_d) . r_df W_df ] / sum_f W_df,
     rho_d = rho0 + (p_d - p_b) / c0^2                   (inverse EOS),
     v_d = 2 v_wall - v(x_m),        (no-slip ghost velocity)
-    T_d = 2 T_wall - T(x_m),        (fixed-temperature ghost)
+    T_d = 2 T_wall - T(x_m),        (fixed-temperature ghost; T(x_m) on an adiabatic wall)
 
 with r_df = x_d - x_f, b_f the fluid particle's own body acceleration (so a
 body force that varies from particle to particle, such as buoyancy, enters the
@@ -18,9 +18,11 @@ squares fit (the "fixed ghost particles" of Marrone et al. 2011, CMAME 200,
 1526, sec. 4): unlike the Shepard average of Adami et al., which samples the
 fluid about a kernel radius inside and so misplaces the wall by O(h), the
 linear fit is exact for linear fields and keeps the wall condition second
-order. The ghost velocity enters only the viscous term, the dummy pressure the
-pressure term. An adiabatic wall is one whose dummies have conductivity 0, so
-the harmonic-mean pair flux of :mod:`.conduction` vanishes.
+order. The no-slip ghost velocity enters the viscous term, the dummy pressure
+the pressure term, and the continuity equation sees a ghost velocity of its
+own (:func:`ghost_rules`). An adiabatic wall is one whose dummies have
+conductivity 0, so the harmonic-mean pair flux of :mod:`.conduction` vanishes;
+its dummies' temperature is the symmetric ghost T(x_m).
 """
 from numba import njit
 
@@ -85,18 +87,41 @@ def ghost_rules(walls, cfg, scene):
     ``(wall field, fluid field, offset, sign)`` meaning
     ``wall field = offset + sign * fit(fluid field)(x_m)``, all per dummy:
 
-    * ``u, v`` (no-slip, the viscous term sees them): 2 v_wall - v(x_m);
-    * ``T``: 2 T_wall - T(x_m) on a fixed-temperature wall.
+    * ``u, v``, the no-slip ghost that the viscous term sees: 2 v_wall - v(x_m);
+    * ``ud, vd``, the ghost that the continuity equation's div u sees (continuity
+      density only): the wall-normal component mirrored antisymmetrically,
+      2 v_wall,n - v_n(x_m), the tangential one symmetrically, v_t(x_m). A
+      velocity field that is linear near the wall and respects impermeability
+      is so continued exactly into the wall layers, and div u there is what it
+      is in the fluid; the no-slip ghost would flip the sign of the tangential
+      derivatives (d u_t / d t) inside the support and add a spurious
+      compression wherever the flow accelerates along a wall (the "free-slip"
+      ghosts that Marrone et al. 2011, sec. 4, use for the continuity equation);
+    * ``T``: 2 T_wall - T(x_m) on a fixed-temperature wall, T(x_m) on an
+      adiabatic one (the symmetric ghost: zero normal gradient at the wall).
+      Conduction does not see an adiabatic dummy's T (its k is 0), but the
+      shifting gradient does, and so would any temperature-dependent property.
+
+    A dummy behind two walls (a corner) was mirrored across both, and takes
+    the rule of the side it belongs to (:mod:`..geometry`).
     """
     import numpy as np
+
+    from sphv_common.schema import SIDES
+    n = walls.n
+    minus, plus, zero = -np.ones(n), np.ones(n), np.zeros(n)
     fields, rules = {}, []
     if cfg.moving:
         fields["u"], fields["v"] = walls.u_wall, walls.v_wall
-        rules += [("u", "u", 2.0 * walls.u_wall, -np.ones(walls.n)), ("v", "v", 2.0 * walls.v_wall, -np.ones(walls.n))]
+        rules += [("u", "u", 2.0 * walls.u_wall, minus), ("v", "v", 2.0 * walls.v_wall, minus)]
         if not cfg.summation:
-            rules += [("ud", "u", 2.0 * walls.u_wall, -np.ones(walls.n)),
-                      ("vd", "v", 2.0 * walls.v_wall, -np.ones(walls.n))]
-    if cfg.thermal and walls.T_wall is not None:
-        fields["T"] = walls.T_wall
-        rules.append(("T", "T", 2.0 * walls.T_wall, -np.ones(walls.n)))
+            behind_x, behind_y = walls.mx != walls.x, walls.my != walls.y
+            rules += [("ud", "u", np.where(behind_x, 2.0 * walls.u_wall, zero), np.where(behind_x, minus, plus)),
+                      ("vd", "v", np.where(behind_y, 2.0 * walls.v_wall, zero), np.where(behind_y, minus, plus))]
+    if cfg.thermal:
+        dom = scene["domain"]
+        fixed = np.array([dom[s]["thermal"] == "fixed" for s in SIDES])[walls.side]
+        held = walls.T_wall if walls.T_wall is not None else walls.T.copy()
+        fields["T"] = np.where(fixed, held, 0.0)
+        rules.append(("T", "T", np.where(fixed, 2.0 * held, zero), np.where(fixed, minus, plus)))
     return fields, rules
