@@ -33,8 +33,14 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "baselines"))
 import generate  # noqa: E402
 
-CHANGED_BY: dict[str, str] = {}
-"""Cases whose results a named fix of issue #7 changes, with the fix."""
+CHANGED_BY: dict[str, str] = {
+    "poiseuille_continuity": "fix 3: the divergence sees the walls' mirrored (not no-slip) ghost velocity",
+    "poiseuille_continuity_plain": "fix 3: the divergence sees the walls' mirrored (not no-slip) ghost velocity",
+}
+"""Cases whose results a named fix of issue #7 changes, with the fix. In a Poiseuille flow the
+tangential velocity does not vary along the wall, so fix 3 changes only the round-off-level
+wall-normal velocity and, through it, the density at 1e-8: such a case is held to 1e-6 of each
+state field's scale (the flow is the same flow) instead of round-off."""
 
 STATE_GROUPS = {"position": ("x", "y"), "velocity": ("u", "v"), "density": ("rho",), "mass": ("m",),
                 "temperature": ("T",)}
