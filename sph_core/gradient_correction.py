@@ -35,3 +35,12 @@ def corrected(gx, gy, mxx, mxy, myy):
     if det < MIN_DET:
         return gx, gy
     return (myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det
+
+
+def moment_terms(stage):
+    """The moment matrix M_a as a term of a pass (shared by the corrected pressure gradient and divergence)."""
+    from .assembly import Term
+    pair = "m0, m1, m2 = moment_pair(s_vol[b], rx, ry, dwr)\nmxx += m0\nmxy += m1\nmyy += m2\n"
+    return [Term("moment matrix", stage, "M_a = -sum_b V_b r_ab (x) r_ab (dW/dr)/r",
+                 acc={"mxx": "0.0", "mxy": "0.0", "myy": "0.0"}, pair={"fluid": pair, "walls": pair},
+                 imports={"sph_core.gradient_correction": "moment_pair"})]

@@ -54,10 +54,6 @@ g00 += du * gx
 g01 += du * gy
 g10 += dv * gx
 g11 += dv * gy
-m0, m1, m2 = moment_pair(s_vol[b], rx, ry, dwr)
-mxx += m0
-mxy += m1
-myy += m2
 """
 
 CORRECTED_FINISH = """
@@ -84,13 +80,14 @@ def terms(cfg):
     fluid, walls = dict(u="u", v="v"), dict(u="ud", v="vd")
     out = Term("density rate", "density_rate", "drho_a/dt", finish="t_drho[a] = dr", order=2)
     if cfg.kgc:
-        acc = {k: "0.0" for k in ("dr", "g00", "g01", "g10", "g11", "mxx", "mxy", "myy")}
+        from ..gradient_correction import moment_terms
+        acc = {k: "0.0" for k in ("dr", "g00", "g01", "g10", "g11")}
         return [Term("continuity, corrected divergence", "density_rate",
                      "-rho_a tr(M_a^-1 sum_b V_b (v_b - v_a) (x) grad W_ab) + delta-SPH diffusion", acc=acc,
                      pair={"fluid": CORRECTED.format(**fluid), "walls": CORRECTED.format(**walls)},
                      finish=CORRECTED_FINISH,
                      imports={"sph_core.effects.continuity": "density_diffusion_pair",
-                              "sph_core.gradient_correction": "corrected, moment_pair"}), out]
+                              "sph_core.gradient_correction": "corrected"}), *moment_terms("density_rate"), out]
     return [Term("continuity", "density_rate", "rho_a sum_b V_b (v_a - v_b) . grad W_ab + delta-SPH diffusion",
                  acc={"dr": "0.0"}, pair={"fluid": PLAIN.format(**fluid), "walls": PLAIN.format(**walls)},
                  imports={"sph_core.effects.continuity": "continuity_pair"}), out]

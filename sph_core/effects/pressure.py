@@ -65,10 +65,6 @@ CORRECTED = """
 sg = pressure_difference_pair(s_vol[b], d_p, s_p[b], dwr)
 gpx += sg * rx
 gpy += sg * ry
-m0, m1, m2 = moment_pair(s_vol[b], rx, ry, dwr)
-mxx += m0
-mxy += m1
-myy += m2
 """
 
 
@@ -81,12 +77,14 @@ def terms(cfg):
     out = Term("momentum rate", "rates", "dv_a/dt = (m_a dv_a/dt) / m_a", acc=force,
                finish="t_ax[a] = fx / d_m\nt_ay[a] = fy / d_m", order=2)
     if cfg.kgc:
+        from ..gradient_correction import moment_terms
         term = Term("pressure, corrected gradient", "rates", "-(V_a) M_a^-1 sum_b V_b (p_b - p_a) grad W_ab",
-                    acc={**force, "gpx": "0.0", "gpy": "0.0", "mxx": "0.0", "mxy": "0.0", "myy": "0.0"},
+                    acc={**force, "gpx": "0.0", "gpy": "0.0"},
                     pair={"fluid": CORRECTED, "walls": CORRECTED},
                     finish="gpx, gpy = corrected(gpx, gpy, mxx, mxy, myy)\nfx -= d_vol * gpx\nfy -= d_vol * gpy",
                     imports={"sph_core.effects.pressure": "pressure_difference_pair",
-                             "sph_core.gradient_correction": "corrected, moment_pair"})
+                             "sph_core.gradient_correction": "corrected"})
+        return [term, *moment_terms("rates"), out]
     else:
         term = Term("pressure, conservative", "rates", "-sum_b (V_a^2 + V_b^2) p_ab grad W_ab", acc=force,
                     pair={"fluid": CONSERVATIVE, "walls": CONSERVATIVE},
