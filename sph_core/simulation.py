@@ -291,9 +291,7 @@ class Simulation:
         f, P = self.fluid, self.params
         if f.gc is None:
             return
-        apply_shift(4.0 * P.h * self.scene["fluid"]["U_ref"] * dt, P.h,
-                    f.x, f.y, f.u, f.v, f.T, f.rho if f.grho is not None else None,
-                    f.gc, f.gu, f.gv, f.gT, f.grho)
+        apply_shift(4.0 * P.h * self.scene["fluid"]["U_ref"] * dt, P.h, f)
         self.wrap_periodic()
 
     def wrap_periodic(self) -> None:

@@ -46,8 +46,68 @@ def test_shift_carries_continuity_density_and_velocity_to_first_order():
     grad = np.tile([0.01, -0.02], (n, 1))
     gc = np.tile([1e-3, -2e-3], (n, 1))
     x0, y0 = x.copy(), y.copy()
-    apply_shift(1.0, 1.0, x, y, u, v, None, rho, gc, 2 * grad, -grad, None, grad)
+    from types import SimpleNamespace
+    view = SimpleNamespace(x=x, y=y, u=u, v=v, T=None, rho=rho, gc=gc, gu=2 * grad, gv=-grad, gT=None, grho=grad)
+    apply_shift(1.0, 1.0, view)
     assert np.allclose(x - x0, -1e-3) and np.allclose(y - y0, 2e-3)
     np.testing.assert_allclose(rho, lin(x, y), rtol=1e-14)
     np.testing.assert_allclose(u, 2 * lin(x, y), rtol=1e-14)
     np.testing.assert_allclose(v, -lin(x, y), rtol=1e-14)
+
+
+def _disordered_box(*overrides):
+    """A periodic Taylor-Green box (continuity, corrected gradients, shifting) on a lattice
+    disordered by 0.25 dx, and the mask of its particles >= 3h from the seam."""
+    sim = Simulation(scene("taylor_green", "resolution=40", *overrides))
+    f = sim.fluid
+    rng = np.random.default_rng(11)
+    f.x += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
+    f.y += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
+    sim.wrap_periodic()
+    sim.evaluate()
+    margin = 3.0 * sim.params.h
+    inside = (f.x > margin) & (f.x < 1 - margin) & (f.y > margin) & (f.y < 1 - margin)
+    return sim, inside
+
+
+def test_corrected_divergence_is_exact_for_a_linear_velocity_on_disordered_particles():
+    """drho/dt = -rho div u with u = (0.3 x - 0.1 y, 0.2 x + 0.5 y), div u = 0.8, on a uniform
+    density (so the delta-SPH diffusion term is zero): to round-off, on any arrangement."""
+    sim, inside = _disordered_box()
+    f = sim.fluid
+    f.u[:] = 0.3 * f.x - 0.1 * f.y
+    f.v[:] = 0.2 * f.x + 0.5 * f.y
+    f.rho[:] = sim.params.rho0
+    f.vol[:] = f.m / f.rho
+    sim._call("density_rate")
+    np.testing.assert_allclose(f.drho[inside], -sim.params.rho0 * 0.8, rtol=1e-10)
+
+
+def _moment(sim, a):
+    """M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab by brute force (minimum image)."""
+    from sph_core.kernel import w_and_dw_over_r
+    f = sim.fluid
+    rx = (f.x[a] - f.x + 0.5) % 1.0 - 0.5
+    ry = (f.y[a] - f.y + 0.5) % 1.0 - 0.5
+    dwr = np.array([w_and_dw_over_r(r2, sim.params.h)[1] for r2 in rx * rx + ry * ry])
+    dwr[a] = 0.0
+    m = -np.array([[np.sum(f.vol * rx * rx * dwr), np.sum(f.vol * rx * ry * dwr)],
+                   [np.sum(f.vol * ry * rx * dwr), np.sum(f.vol * ry * ry * dwr)]])
+    return m
+
+
+def test_shifting_gradients_of_linear_fields_are_the_moment_matrix_times_the_gradient():
+    """The shifting gradients sum_b V_b (phi_b - phi_a) grad W_ab of linear u, v, T and rho are
+    M_a grad phi exactly (M_a the first-moment matrix), on a disordered lattice."""
+    sim, inside = _disordered_box("effects=['pressure', 'viscosity', 'conduction']", "fluid.Pr=1.0")
+    f = sim.fluid
+    grads = {"u": (0.4, -0.2), "v": (0.1, 0.3), "T": (-0.5, 0.7), "rho": (1e-3, 2e-3)}
+    for name, (gx, gy) in grads.items():
+        getattr(f, name)[:] = 1.0 + gx * f.x + gy * f.y
+    f.vol[:] = f.m / f.rho
+    sim.rates()
+    out = {"u": f.gu, "v": f.gv, "T": f.gT, "rho": f.grho}
+    for a in np.flatnonzero(inside)[::97]:
+        m = _moment(sim, a)
+        for name, g in grads.items():
+            np.testing.assert_allclose(out[name][a], m @ np.array(g), rtol=0, atol=1e-12 + 1e-10 * np.abs(g).max())
