@@ -20,3 +20,14 @@ def run_case(name: str, *overrides: str, threads: int | None = None):
     outcome.result["metrics"] = metrics.compute(sc, outcome.fields, outcome.result)
     return outcome.result, outcome
 
+
+
+RATCHET = 1.5
+"""A ratchet allows an error to grow to this many times its recorded value (tests/baselines/errors.json)."""
+
+
+def recorded(name: str) -> float:
+    """An error recorded in tests/baselines/errors.json."""
+    import json
+    from pathlib import Path
+    return json.loads((Path(__file__).parent / "baselines" / "errors.json").read_text())[name]

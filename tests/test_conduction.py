@@ -10,7 +10,7 @@ import numpy as np
 from sph_core.simulation import Simulation
 from verification.studies import study
 
-from .conftest import run_case, scene
+from .conftest import RATCHET, recorded, run_case, scene
 
 
 def test_observed_order_and_error_at_80():
@@ -20,6 +20,7 @@ def test_observed_order_and_error_at_80():
     print(f"conduction L2 errors {dict(zip(res.tolist(), err.tolist()))}, observed order {order:.3f}")
     assert order >= 1.5
     assert err[-1] <= 0.01
+    assert err[-1] <= RATCHET * recorded("conduction_l2_rel_error_80")
 
 
 def test_adiabatic_box_conserves_heat_to_round_off():

@@ -1,5 +1,5 @@
 """Must show 2-4: Taylor-Green decay, Poiseuille centre-line velocity, hydrostatic rest."""
-from .conftest import run_case
+from .conftest import RATCHET, recorded, run_case
 
 
 def test_poiseuille_centerline_within_one_percent():
@@ -9,6 +9,7 @@ def test_poiseuille_centerline_within_one_percent():
     assert result["status"] == "ok"
     assert m["transient_fraction"] < 1e-3      # t_end is long enough that steady = start-up solution
     assert m["centerline_rel_error"] <= 0.01
+    assert m["centerline_rel_error"] <= RATCHET * recorded("poiseuille_centerline_rel_error_40")
 
 
 def test_hydrostatic_box_stays_at_rest():
@@ -19,6 +20,7 @@ def test_hydrostatic_box_stays_at_rest():
     assert result["t_end"] * result["parameters"]["c0"] >= 50 * 1.0   # 50 acoustic crossings of L = 1
     assert m["max_speed_over_c0"] <= 1e-3
     assert m["particles_escaped"] == 0
+    assert m["max_speed_over_c0"] <= RATCHET * recorded("hydrostatic_max_speed_over_c0_40")
 
 
 def test_taylor_green_decay_at_50():
@@ -32,6 +34,8 @@ def test_taylor_green_decay_at_50():
     assert result["status"] == "ok"
     assert m["decay_rel_error"] <= goal
     assert m["mode_amplitude_rel_error"] <= goal      # the decay itself, not only the noisy max|u|
+    assert m["decay_rel_error"] <= RATCHET * recorded("taylor_green_decay_rel_error_50")
+    assert m["l1_velocity_error"] <= RATCHET * recorded("taylor_green_l1_velocity_error_50")
 
 
 def test_poiseuille_with_continuity_density():
