@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from . import laplacian, shifting
+from . import diagnostics, laplacian, shifting
 from .assembly import PassSpec, Term
 from .effects import body_force, conduction, continuity, pressure, viscosity, walls
 
@@ -22,6 +22,7 @@ TERM_SOURCES = (
     conduction.terms,
     shifting.terms,
     body_force.terms,
+    diagnostics.terms,                                 # wall heat flux per side (outside the hot loop)
 )
 
 PASSES = {
@@ -30,6 +31,7 @@ PASSES = {
     "density_rate": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "walls": ("walls", (("fluid", "dl"),)),
     "rates": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
+    "wall_heat": ("fluid", (("walls", "wl"),)),
 }
 
 

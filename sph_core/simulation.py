@@ -131,6 +131,8 @@ class Simulation:
             f.dT = np.zeros(n)
             if f.gc is not None:
                 f.gT = np.zeros((n, 2))
+            if lay.wall_x.size:
+                f.qwall = np.zeros((n, len(SIDES)))
         if num["laplacian"] == "renormalised":
             if cfg.renorm_viscosity:
                 f.lam_v = np.ones(n)

@@ -10,8 +10,12 @@ class _ParticleArrays:
     """Named arrays of one particle set, any of which may be absent (None)."""
 
     def arrays(self) -> dict[str, np.ndarray]:
-        """The fields that exist, by name (dataclass fields only)."""
-        return {f.name: getattr(self, f.name) for f in fields(self) if getattr(self, f.name) is not None}
+        """The fields that exist, by name (dataclass fields only; not the diagnostics' scratch arrays,
+        which a diagnostic stage fills when it runs and nothing else reads)."""
+        return {f.name: getattr(self, f.name) for f in fields(self)
+                if getattr(self, f.name) is not None and f.name not in self.SCRATCH}
+
+    SCRATCH: tuple[str, ...] = ()
 
     DERIVED: tuple[str, ...] = ()
     """Fields every force evaluation recomputes from the others before use."""
@@ -32,6 +36,7 @@ class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
 
     DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "gT", "grho")
+    SCRATCH = ("qwall",)
 
     x: np.ndarray
     y: np.ndarray
@@ -58,6 +63,7 @@ class Fluid(_ParticleArrays):
     gT: np.ndarray | None = None
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
+    qwall: np.ndarray | None = None  # diagnostics: heat from each wall side (n, 4)
 
 
 @dataclass
