@@ -35,8 +35,10 @@ def shift_weight(w_ab, inv_w_dx):
 
 
 @njit(parallel=True, cache=True)
-def shift_positions(scale, h, x, y, gc, dr):
-    """Move particles by dr = -scale * gc, capped at CAP h; the displacement is left in ``dr`` (n, 2)."""
+def _shift(step, x, y, u, v, T, rho, gc, gu, gv, gT, grho):
+    """Move particles by dr = -scale * gc (``step = (scale, h)``; |dr| capped at CAP h) and correct
+    u, v (and T, and a continuity rho) to first order, in one loop."""
+    scale, h = step
     cap = CAP * h
     for a in prange(x.size):
         dx = -scale * gc[a, 0]
@@ -47,28 +49,19 @@ def shift_positions(scale, h, x, y, gc, dr):
             dy *= cap / d
         x[a] += dx
         y[a] += dy
-        dr[a, 0] = dx
-        dr[a, 1] = dy
-
-
-@njit(parallel=True, cache=True)
-def carry(phi, grad, dr):
-    """phi_a += dr_a . grad phi_a: a transported field corrected to the shifted position (first order)."""
-    for a in prange(phi.size):
-        phi[a] += dr[a, 0] * grad[a, 0] + dr[a, 1] * grad[a, 1]
+        u[a] += dx * gu[a, 0] + dy * gu[a, 1]
+        v[a] += dx * gv[a, 0] + dy * gv[a, 1]
+        if T is not None:
+            T[a] += dx * gT[a, 0] + dy * gT[a, 1]
+        if rho is not None:
+            rho[a] += dx * grho[a, 0] + dy * grho[a, 1]
 
 
 def apply_shift(scale: float, h: float, f) -> None:
     """Shift the particles of the fluid view ``f`` and carry u, v, T (if present) and, with
     continuity density (``f.grho`` present), rho with them."""
-    dr = np.empty((f.x.size, 2))
-    shift_positions(scale, h, f.x, f.y, f.gc, dr)
-    carry(f.u, f.gu, dr)
-    carry(f.v, f.gv, dr)
-    if f.T is not None:
-        carry(f.T, f.gT, dr)
-    if f.grho is not None:
-        carry(f.rho, f.grho, dr)
+    _shift((scale, h), f.x, f.y, f.u, f.v, f.T, f.rho if f.grho is not None else None,
+           f.gc, f.gu, f.gv, f.gT, f.grho)
 
 
 def terms(cfg):
