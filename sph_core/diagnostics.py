@@ -71,3 +71,61 @@ def sample(sim, px, py, names) -> dict[str, np.ndarray]:
     values = np.empty_like(out)
     values[:, order] = out
     return dict(zip(names, values))
+
+
+PROFILE_POINTS = 101
+"""Samples of a centreline profile, 0..1 of the wall-to-wall coordinate (the FiPy result's points)."""
+
+
+def cavity(sim) -> dict:
+    """The raw data of a differentially heated cavity's metrics (converted by ``verification.metrics``).
+
+    Wall heat per side; the hot wall's heat per particle row (local Nusselt
+    number); u(y) on x = Lx/2, v(x) and T(x) on y = Ly/2 at PROFILE_POINTS
+    points; and the heat flux through the mid-plane between the hot and the
+    cold wall, integrated along it: sum over the line of (u_n theta - kappa
+    dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold direction, the
+    derivative a central difference over one spacing.
+    """
+    f, P = sim.fluid, sim.params
+    lx, ly = sim.layout.size
+    dom = sim.scene["domain"]
+    fixed = {s: dom[s]["temperature"] for s in SIDES if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "fixed"}
+    hot, cold = max(fixed, key=fixed.get), min(fixed, key=fixed.get)
+    s = np.linspace(0.0, 1.0, PROFILE_POINTS)
+    u_line = sample(sim, np.full_like(s, 0.5 * lx), s * ly, ["u"])["u"]
+    mid = sample(sim, s * lx, np.full_like(s, 0.5 * ly), ["v", "T"])
+    sim._call("wall_heat")
+    side = SIDES.index(hot)
+    along = f.y if hot in ("left", "right") else f.x
+    rows = np.rint(along / P.dx - 0.5).astype(int)
+    q_rows = np.bincount(rows, weights=f.qwall[:, side], minlength=int(round((ly if hot in ("left", "right") else lx) / P.dx)))
+    # mid-plane flux
+    n = 2 * PROFILE_POINTS - 1
+    t = np.linspace(0.0, 1.0, n)
+    if hot in ("left", "right"):
+        sign = 1.0 if hot == "left" else -1.0
+        length, xm = ly, 0.5 * lx
+        pts = (np.full(n, xm), t * ly)
+        plus, minus = (pts[0] + P.dx, pts[1]), (pts[0] - P.dx, pts[1])
+        normal = "u"
+    else:
+        sign = 1.0 if hot == "bottom" else -1.0
+        length, ym = lx, 0.5 * ly
+        pts = (t * lx, np.full(n, ym))
+        plus, minus = (pts[0], pts[1] + P.dx), (pts[0], pts[1] - P.dx)
+        normal = "v"
+    at = sample(sim, *pts, [normal, "T"])
+    grad = (sample(sim, *plus, ["T"])["T"] - sample(sim, *minus, ["T"])["T"]) / (2.0 * P.dx)
+    flux = sign * (at[normal] * at["T"] - P.kappa * grad)
+    return {
+        "hot": hot, "cold": cold, "dtheta": fixed[hot] - fixed[cold], "k": P.k, "kappa": P.kappa,
+        "wall_heat": wall_heat(sim),
+        "hot_rows_heat": q_rows.tolist(), "dx": P.dx,
+        "profile_points": s.tolist(), "u_profile": u_line.tolist(),
+        "v_profile": mid["v"].tolist(), "T_profile": mid["T"].tolist(),
+        "midplane_heat": float(_trapezoid(flux, t * length)), "size": [lx, ly],
+    }
+
+
+_trapezoid = getattr(np, "trapezoid", None) or np.trapz   # numpy < 2 names it trapz

@@ -10,6 +10,14 @@ U_ref, c_p = 1. From the scene's dimensionless groups:
 
 The sound speed keeps the Mach number near 1/c0_factor for both flow-driven
 and gravity-driven cases (Monaghan 1994; Morris et al. 1997 use c0 = 10 U).
+
+A buoyancy scene is in buoyant units instead (:mod:`sphv_common.units`):
+U_ref = U_b = sqrt(g beta dT L), nu = sqrt(Pr/Ra), kappa = 1/sqrt(Ra Pr),
+``body_force.g`` gives gravity's direction only, and the sound speed follows
+the one rule c0 = c0_factor * U_b. The Boussinesq form does not feel the
+hydrostatic head |g| L (its mean is absorbed into the pressure), and the flow's
+peak speed is about 0.14 U_b at Ra 1e3 and 0.26 U_b at Ra 1e6, so the Mach
+number stays below 0.26 / c0_factor.
 """
 from __future__ import annotations
 
@@ -20,7 +28,7 @@ from sphv_common.errors import SceneError
 
 IMPLEMENTED_EFFECTS = frozenset({
     "pressure", "viscosity", "conduction", "body_force",
-    "no_slip_walls", "fixed_temperature_walls", "adiabatic_walls",
+    "no_slip_walls", "fixed_temperature_walls", "adiabatic_walls", "buoyancy_boussinesq",
 })
 """Effects this SPH core can simulate; the rest of ``sphv_common.schema.EFFECTS`` come later."""
 
@@ -38,6 +46,7 @@ class Parameters:
     k: float | None
     g: tuple[float, float]
     delta: float | None
+    gravity: tuple[float, float] | None = None   # unit vector of gravity (buoyancy scenes)
 
     @property
     def delta_hc0(self):
@@ -53,6 +62,10 @@ def check_effects(scene: dict) -> None:
                                     f"(implemented: {', '.join(sorted(IMPLEMENTED_EFFECTS))})")
     if "pressure" not in scene["effects"] and "viscosity" in scene["effects"]:
         raise SceneError("effects", "effect 'viscosity' needs effect 'pressure' (a fluid that moves)")
+    if "buoyancy_boussinesq" in scene["effects"]:
+        for need in ("pressure", "viscosity", "conduction"):
+            if need not in scene["effects"]:
+                raise SceneError("effects", f"effect 'buoyancy_boussinesq' needs effect {need!r}")
 
 
 def derive(scene: dict) -> Parameters:
@@ -61,10 +74,12 @@ def derive(scene: dict) -> Parameters:
     fluid, num, eff = scene["fluid"], scene["numerics"], set(scene["effects"])
     dx = 1.0 / scene["resolution"]
     h = num["h_over_dx"] * dx
+    rho0 = fluid["rho0"]
+    if "buoyancy_boussinesq" in eff:
+        return _buoyant(scene, dx, h)
     g = tuple(scene["body_force"]["g"]) if "body_force" in eff else (0.0, 0.0)
     ly = scene["domain"]["size"][1]
     c0 = num["c0_factor"] * max(fluid["U_ref"], math.sqrt(math.hypot(*g) * ly))
-    rho0 = fluid["rho0"]
     nu = fluid["U_ref"] / fluid["Re"] if fluid["Re"] else None
     # the scene layer accepts Ra with Pr in place of Re (the buoyant scaling); this core does not derive nu from it yet
     if nu is None and ("viscosity" in eff or ("conduction" in eff and fluid["Pe"] is None)):
@@ -85,4 +100,19 @@ def derive(scene: dict) -> Parameters:
         k=rho0 * kappa if kappa is not None else None,
         g=g,
         delta=num["delta"] if ("pressure" in eff and num["density"] == "continuity") else None,
+    )
+
+
+def _buoyant(scene: dict, dx: float, h: float) -> Parameters:
+    """Parameters of a Boussinesq scene in buoyant units (U_b = 1; see the module docstring)."""
+    from sphv_common.units import buoyant
+    fluid, num = scene["fluid"], scene["numerics"]
+    scales = buoyant(fluid["Ra"], fluid["Pr"])
+    gx, gy = scene["body_force"]["g"]
+    gmag = math.hypot(gx, gy)
+    rho0, c0 = fluid["rho0"], num["c0_factor"] * 1.0
+    return Parameters(
+        dx=dx, h=h, c0=c0, rho0=rho0, p_b=num["background_pressure"] * rho0 * c0 * c0,
+        nu=scales.nu, kappa=scales.kappa, eta=rho0 * scales.nu, k=rho0 * scales.kappa, g=(0.0, 0.0),
+        delta=num["delta"] if num["density"] == "continuity" else None, gravity=(gx / gmag, gy / gmag),
     )

@@ -51,6 +51,7 @@ class Config:
     renorm_conduction: bool
     no_slip: bool
     per_particle_h: bool
+    buoyant: bool = False
     initial: bool = False
 
     @classmethod
@@ -60,12 +61,13 @@ class Config:
         renorm = num["laplacian"] == "renormalised"
         return cls(
             moving=moving, thermal="conduction" in eff, viscous="viscosity" in eff, walls=has_walls,
-            body="body_force" in eff, summation=num["density"] == "summation",
+            body=bool(eff & {"body_force", "buoyancy_boussinesq"}), summation=num["density"] == "summation",
             kgc=moving and num["pressure_gradient"] == "corrected",
             shifting=moving and num["shifting"] == "fickian",
             renorm_viscosity=renorm and "viscosity" in eff, renorm_conduction=renorm and "conduction" in eff,
             no_slip="no_slip_walls" in eff,
             per_particle_h=num.get("smoothing_length", "uniform") == "per_particle",
+            buoyant="buoyancy_boussinesq" in eff,
         )
 
 

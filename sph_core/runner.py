@@ -27,6 +27,7 @@ from sphv_common.provenance import code_version, scene_hash
 from sphv_common.resources import gib, memory_bytes
 
 from .geometry import lattice_counts
+from . import diagnostics, monitors
 from .integrator import kick_drift_kick
 from .kernel import SUPPORT
 from .output import read_checkpoint, write_checkpoint, write_snapshot
@@ -140,10 +141,13 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     loop_s = time.perf_counter() - t_loop
     if bar is not None:
         bar[0].stop()
-    if status == "ok" and not _finite(sim):
+    if status.startswith("ok") and not _finite(sim):
         status = f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}"
+    tripped = status.startswith(("monitor:", "nan:"))
     fields = sim.in_original_order()
-    if out is not None and stop.signum is not None:
+    if tripped:
+        pass   # the last good checkpoint stays; the failing state is not written over it
+    elif out is not None and stop.signum is not None:
         # no snapshot: the resumed run then writes exactly the snapshots an uninterrupted one does
         write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots)
     elif out is not None:
@@ -165,29 +169,46 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
         "particle_steps_per_s": sim.fluid.n * steps / loop_s if loop_s > 0 and steps else 0.0,
         "threads": numba.get_num_threads(),
         "resumed_from_t": resumed_from,
-        "status": status,
+        "status": "ok" if status.startswith("ok") else status,
+        "stopped_by": ("steady_state" if status.startswith("ok:") else "t_end") if status.startswith("ok") else None,
+        "steady": status[4:] if status.startswith("ok:") else None,
         "parameters": {k: v for k, v in vars(sim.params).items()},
+        "history": sim.history,
     }
+    if scene["case"] == "cavity" and not tripped:
+        result["cavity"] = diagnostics.cavity(sim)
     return RunOutcome(result=result, fields=fields, sim=sim, signal=stop.signum)
 
 
 def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
-    """Step to ``run.t_end``; (status, snapshots written). Ends early on max_steps, NaN or a stop request."""
+    """Step to ``run.t_end`` or to steady state; (status, snapshots written). Ends early on
+    max_steps, a tripped monitor (:mod:`.monitors`) or a stop request."""
     t_end = runc["t_end"]
     next_out = _next_event(runc["output_every"], sim.t)
     next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
+    next_diag = _next_event(runc["diagnostics_every"], sim.t)
+    dt0 = stable_dt(sim)
     while sim.t < t_end * (1 - 1e-12):
         if stop.signum is not None:
             return f"interrupted: {stop.name} at step {sim.step_count}, t = {sim.t:.6g}", snapshots
         if sim.step_count >= runc["max_steps"]:
             return f"max_steps: stopped at step {sim.step_count} (run.max_steps), t = {sim.t:.6g}", snapshots
-        target = min(t_end, next_out, next_ckpt)
+        target = min(t_end, next_out, next_ckpt, next_diag)
         dt = stable_dt(sim)
         if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
             dt = target - sim.t
         kick_drift_kick(sim, dt)
-        if sim.step_count % MONITOR_EVERY == 0 and not _finite(sim):
-            return f"nan: non-finite state at step {sim.step_count}, t = {sim.t:.6g}", snapshots
+        if sim.step_count % MONITOR_EVERY == 0:
+            tripped = monitors.check(sim, runc, stable_dt(sim), dt0)
+            if tripped:
+                return tripped, snapshots
+        if sim.t >= next_diag * (1 - 1e-12):
+            sim.record_history()
+            next_diag = _next_event(runc["diagnostics_every"], sim.t)
+            if runc["steady_tolerance"] > 0:
+                residual = monitors.steady(sim.history, runc)
+                if residual is not None and residual < runc["steady_tolerance"]:
+                    return f"ok: steady at t = {sim.t:.6g} (residual {residual:.2e} per time unit)", snapshots
         if sim.t >= next_out * (1 - 1e-12):
             if out is not None:
                 write_snapshot(out, snapshots, sim.t, sim.in_original_order())

@@ -11,6 +11,8 @@ evaluation as an explicit pipeline of stages (:data:`STAGES`):
    Laplacian factors alone) in the kernel-sum pass;
 3. ``equation of state``: p and V = m / rho; with continuity density the
    density-rate pass first advances rho over the step (:mod:`.integrator`);
+   ``body acceleration``: buoyancy sets each particle's (bx, by) from its T
+   (:mod:`.effects.buoyancy`);
 4. ``walls``: dummy pressure (a pass over the dummies) and the ghost values,
    each the moving-least-squares fit of :mod:`.probe` at the dummy's mirror
    point, mirrored by the rule of its wall (:mod:`.effects.walls`);
@@ -29,6 +31,7 @@ from sphv_common.errors import SceneError
 from sphv_common.schema import SIDES
 
 from .assembly import compile_pass
+from .effects import buoyancy
 from .effects.body_force import uniform_body_force
 from .effects.pressure import equation_of_state
 from .effects.walls import ghost_rules
@@ -42,7 +45,7 @@ from .registry import Config, initial_spec, laplacian_spec, pass_specs
 from .shifting import apply_shift
 from .state import Fluid, Walls
 
-STAGES = ("neighbours", "density", "equation of state", "walls", "rates", "diagnostics")
+STAGES = ("neighbours", "density", "equation of state", "body acceleration", "walls", "rates", "diagnostics")
 
 
 def _path(arg: str) -> str:
@@ -65,6 +68,7 @@ class Simulation:
         eff = set(scene["effects"])
         self.t = 0.0
         self.step_count = 0
+        self.history: dict[str, list[float]] = {}
         lay = build_layout(scene, P.h)
         self.layout = lay
         self.cfg = cfg = Config.of(scene, lay.wall_x.size > 0)
@@ -118,7 +122,7 @@ class Simulation:
             f.p = np.zeros(n)
             f.ax, f.ay = np.zeros(n), np.zeros(n)
             if cfg.body:
-                f.bx, f.by = uniform_body_force(n, P.g)
+                f.bx, f.by = uniform_body_force(n, P.g)   # zero for buoyancy: set from T each evaluation
             if not cfg.summation:
                 f.drho = np.zeros(n)
             if cfg.shifting:
@@ -265,6 +269,8 @@ class Simulation:
                 self._call("density_rate")
                 f.rho += dt * f.drho
                 equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
+        if self.cfg.buoyant:
+            buoyancy.update(f, P.gravity)
         if self.walls is not None:
             self.wall_condition()
         self.rates()
@@ -309,19 +315,33 @@ class Simulation:
         order = np.argsort(self.fluid.pid, kind="stable")
         return {k: v[order] for k, v in self.fluid.arrays().items()}
 
+    def record_history(self) -> None:
+        """Append the diagnostics' totals and wall heats at this time to :attr:`history`."""
+        from . import diagnostics
+        sample = {"t": self.t, **diagnostics.totals(self)}
+        sample.pop("mass")
+        sample.update({f"heat_{side}": q for side, q in diagnostics.wall_heat(self).items() if q != 0.0})
+        for key, value in sample.items():
+            self.history.setdefault(key, []).append(float(value))
+
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         """Every array the next step reads: the fluid's (in id order) and, as ``walls.NAME``, the
-        dummies' (in their fixed cell order), so a restored run continues bit for bit."""
+        dummies' (in their fixed cell order), so a restored run continues bit for bit; and the
+        diagnostics' history as ``history.NAME``."""
         out = self.in_original_order()
         if self.walls is not None:
             out.update({f"walls.{k}": v for k, v in self.walls.arrays().items()})
+        out.update({f"history.{k}": np.array(v) for k, v in self.history.items()})
         return out
 
     def restore(self, arrays: dict[str, np.ndarray], t: float, steps: int) -> None:
         """Take the state of :meth:`checkpoint_arrays`; the rates were saved with it, so no re-evaluation."""
         for name, arr in arrays.items():
             owner, _, field = name.rpartition(".")
-            setattr(self.walls if owner == "walls" else self.fluid, field, np.array(arr))
+            if owner == "history":
+                self.history[field] = [float(v) for v in arr]
+            else:
+                setattr(self.walls if owner == "walls" else self.fluid, field, np.array(arr))
         self.t, self.step_count = t, steps
         self._sort_fluid()
 

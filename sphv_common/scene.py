@@ -137,18 +137,18 @@ def _check_effects(scene: dict) -> None:
     walls = [s for s in SIDES if dom[s]["kind"] == "wall"]
     thermal_effects = {"conduction", "fixed_temperature_walls", "adiabatic_walls",
                        "buoyancy_boussinesq", "buoyancy_nonboussinesq"}
-    if "viscosity" in eff and fluid["Re"] is None and fluid["Ra"] is None:
-        raise SceneError("fluid.Re", "missing; effect 'viscosity' needs fluid.Re (or fluid.Ra with fluid.Pr)")
-    if "conduction" in eff:
-        have = fluid["Pe"] is not None or (fluid["Pr"] is not None and (fluid["Re"] or fluid["Ra"]))
-        if not have:
-            raise SceneError("fluid.Pr", "missing; effect 'conduction' needs fluid.Pe, or fluid.Pr with fluid.Re or fluid.Ra")
     if eff & {"buoyancy_boussinesq", "buoyancy_nonboussinesq"}:
         for key in ("Ra", "Pr"):
             if fluid[key] is None:
                 raise SceneError(f"fluid.{key}", "missing; buoyancy needs fluid.Ra and fluid.Pr")
         if scene["body_force"]["g"] == [0.0, 0.0]:
             raise SceneError("body_force.g", "buoyancy needs a non-zero gravity direction")
+    if "viscosity" in eff and fluid["Re"] is None and fluid["Ra"] is None:
+        raise SceneError("fluid.Re", "missing; effect 'viscosity' needs fluid.Re (or fluid.Ra with fluid.Pr)")
+    if "conduction" in eff:
+        have = fluid["Pe"] is not None or (fluid["Pr"] is not None and (fluid["Re"] or fluid["Ra"]))
+        if not have:
+            raise SceneError("fluid.Pr", "missing; effect 'conduction' needs fluid.Pe, or fluid.Pr with fluid.Re or fluid.Ra")
     if "buoyancy_nonboussinesq" in eff and fluid["epsilon"] is None:
         raise SceneError("fluid.epsilon", "missing; effect 'buoyancy_nonboussinesq' needs a number in (0, 1]")
     if "buoyancy_boussinesq" in eff and "buoyancy_nonboussinesq" in eff:

@@ -115,6 +115,17 @@ RUN_SECTION = {
     "output_every": Field("float", 0.0, "snapshot cadence in time units (0: final snapshot only)", minimum=0.0),
     "checkpoint_every": Field("float", 0.0, "checkpoint cadence in time units (0: none)", minimum=0.0),
     "max_steps": Field("int", 10_000_000, "step limit; reaching it ends the run with status 'max_steps'", minimum=1),
+    "diagnostics_every": Field("float", 0.0, "time between samples of the totals and wall heats kept in "
+                               "result.json's history (0: none)", minimum=0.0),
+    "steady_tolerance": Field("float", 0.0, "stop at steady state: relative change per time unit of every "
+                              "sampled total below this over run.steady_window (0: run to t_end)", minimum=0.0),
+    "steady_window": Field("float", 5.0, "window of the steady-state criterion, in time units",
+                           minimum=0.0, exclusive_minimum=True),
+    "max_density_error": Field("float", 0.01, "monitor: largest |rho/rho0 - 1| allowed", minimum=0.0,
+                               exclusive_minimum=True),
+    "max_mach": Field("float", 0.3, "monitor: largest rms Mach number allowed", minimum=0.0, exclusive_minimum=True),
+    "min_dt_fraction": Field("float", 1e-3, "monitor: smallest time step allowed, as a fraction of the first",
+                             minimum=0.0, maximum=1.0),
 }
 
 NUMERICS_SECTION = {

@@ -80,7 +80,15 @@ CASES = [
     ("law-needs-effect", lambda d: ["run", COND, "--set", "fluid.properties=sutherland"], "effects"),
     ("Ra-Pr-without-Re", lambda d: ["run", _scene_file(d, COND, "Pe = 1.0 ", "Ra = 1e4\nPr = 0.71 ")], "fluid.Re"),
     ("reference-needs-cavity", lambda d: ["reference", COND], "case"),
-    ("sph-lacks-buoyancy", lambda d: ["run", BOUS], "effects"),
+    # a buoyancy scene without conduction, without Ra, with a thermal wall condition missing (issue #8)
+    ("buoyancy-without-conduction", lambda d: ["run", BOUS, "--set", "effects=['pressure', 'viscosity', "
+                                               "'buoyancy_boussinesq', 'no_slip_walls']", "--set",
+                                               "domain.left.thermal='none'", "--set", "domain.right.thermal='none'",
+                                               "--set", "domain.bottom.thermal='none'", "--set",
+                                               "domain.top.thermal='none'"], "effects"),
+    ("buoyancy-without-Ra", lambda d: ["run", _scene_file(d, BOUS, "Ra = 1e4", "")], "fluid.Ra"),
+    ("buoyancy-thermal-wall-missing", lambda d: ["run", BOUS, "--set", "domain.left.thermal='none'"],
+     "domain.left.thermal"),
     # contradictory settings
     ("simplec-divides-by-zero", lambda d: ["reference", BOUS, "--set", "reference.algorithm=simplec",
                                            "--set", "reference.relax_velocity=1", "--set",

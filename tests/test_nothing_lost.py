@@ -97,6 +97,7 @@ def test_sph_run_killed_interrupted_and_resumed_ends_bit_for_bit(tmp_path):
     whole = run(scene("poiseuille", *POIS_SET), threads=1)
     fields, meta = read_npz_checked(out / "checkpoint.npz")
     assert meta["steps"] == whole.result["steps"] == final["steps"]
+    fields = {k: v for k, v in fields.items() if "." not in k}   # the fluid's (walls.*, history.* beside them)
     assert set(fields) == set(whole.fields)
     for name, arr in whole.fields.items():
         assert np.array_equal(fields[name], arr), name        # bit for bit, not within a tolerance

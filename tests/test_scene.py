@@ -59,8 +59,8 @@ def test_bad_input_names_the_key(raw, key, words):
 
 def test_unimplemented_effect_is_refused_by_the_sph_core():
     from sph_core.parameters import derive
-    raw = BASE | {"effects": ["pressure", "viscosity", "conduction", "buoyancy_boussinesq"],
-                  "fluid": {"Re": 1.0, "Ra": 1e4, "Pr": 0.71}, "body_force": {"g": [0.0, -1.0]}}
+    raw = BASE | {"effects": ["pressure", "viscosity", "conduction", "buoyancy_nonboussinesq"],
+                  "fluid": {"Re": 1.0, "Ra": 1e4, "Pr": 0.71, "epsilon": 0.3}, "body_force": {"g": [0.0, -1.0]}}
     sc = resolve_scene(raw)
-    with pytest.raises(SceneError, match="'buoyancy_boussinesq' is not implemented in the SPH core"):
+    with pytest.raises(SceneError, match="'buoyancy_nonboussinesq' is not implemented in the SPH core"):
         derive(sc)

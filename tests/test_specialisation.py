@@ -43,7 +43,7 @@ def test_compiled_passes_hold_exactly_the_scene_terms():
 
 def test_explain_lists_stages_and_terms():
     text = Simulation(scene("taylor_green", "resolution=20")).explain()
-    assert "neighbours -> density -> equation of state -> walls -> rates -> diagnostics" in text
+    assert "neighbours -> density -> equation of state -> body acceleration -> walls -> rates -> diagnostics" in text
     for term in ("pressure, corrected gradient", "viscosity", "shifting gradients",
                  "continuity, corrected divergence", "Laplacian factor, viscosity"):
         assert term in text, term

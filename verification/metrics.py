@@ -15,6 +15,17 @@ Every metric compares the particles with an exact solution of
   (which equals the steady one to within ``transient_fraction``);
 * hydrostatic: ``max_speed_over_c0`` and ``particles_escaped`` (fluid particles
   at or beyond a wall line).
+* cavity (from the run's ``cavity`` diagnostics, :func:`sph_core.diagnostics.cavity`),
+  de Vahl Davis' (1983) definitions, velocities in kappa/L (:mod:`sphv_common.units`):
+  ``nu_hot``, ``nu_cold`` = Q L / (k dtheta H), Q the heat the hot wall passes in and the
+  cold wall takes out, from the energy equation's own wall-fluid pair terms (so that
+  d/dt sum m c_p T = Q_hot + Q_cold holds to round-off), H the wall length, L the
+  distance between them; ``energy_imbalance`` = |nu_hot - nu_cold| / nu_hot;
+  ``nu_mid``, the heat flux through the mid-plane (convective plus conductive) on the
+  same scale; the local hot-wall Nu per particle row with ``nu_max``, ``y_nu_max``,
+  ``nu_min``; ``u_max`` (``y_u_max``) on x = Lx/2 and ``v_max`` (``x_v_max``) on
+  y = Ly/2, each refined by a parabola through the sampled maximum and its
+  neighbours, and the profiles u(y), v(x), T(x) at the reference's 101 points.
 """
 from __future__ import annotations
 
@@ -85,5 +96,47 @@ def _hydrostatic(scene, f, result):
     return {"max_speed_over_c0": float(speed.max() / par["c0"]), "particles_escaped": int(escaped.sum())}
 
 
+def _cavity(scene, f, result):
+    from references.metrics import PROFILE_POINTS, _parabola_peak   # the FiPy result's points and peak rule
+    from sphv_common.units import buoyant
+
+    c = result.get("cavity")
+    if not c:
+        return {}
+    fluid = scene["fluid"]
+    to_kappa = buoyant(fluid["Ra"], fluid["Pr"]).u_b_over_kappa
+    lx, ly = c["size"]
+    vertical = c["hot"] in ("left", "right")
+    wall_len, gap = (ly, lx) if vertical else (lx, ly)
+    scale = c["k"] * c["dtheta"] * wall_len / gap
+    nu_hot = c["wall_heat"][c["hot"]] / scale
+    nu_cold = -c["wall_heat"][c["cold"]] / scale
+    rows = np.asarray(c["hot_rows_heat"]) / (c["k"] * c["dtheta"] * c["dx"] / gap)
+    s_rows = (np.arange(rows.size) + 0.5) * c["dx"]
+    y_nmax, nu_max = _parabola_peak(s_rows, rows, int(np.argmax(rows)))
+    pts = np.asarray(c["profile_points"])
+    assert pts.size == PROFILE_POINTS
+    u = np.asarray(c["u_profile"]) * to_kappa
+    v = np.asarray(c["v_profile"]) * to_kappa
+    y_u, u_max = _parabola_peak(pts * ly, u, int(np.argmax(u)))
+    x_v, v_max = _parabola_peak(pts * lx, v, int(np.argmax(v)))
+    hist = result.get("history") or {}
+    return {
+        "nu_hot": nu_hot, "nu_cold": nu_cold, "energy_imbalance": abs(nu_hot - nu_cold) / abs(nu_hot),
+        "nu_mid": c["midplane_heat"] / (c["kappa"] * c["dtheta"] * wall_len / gap),
+        "nu_max": nu_max, "y_nu_max": y_nmax, "nu_min": float(rows.min()),
+        "u_max": u_max, "y_u_max": y_u, "v_max": v_max, "x_v_max": x_v,
+        "profile_points": pts.tolist(), "u_profile": u.tolist(), "v_profile": v.tolist(),
+        "T_profile": c["T_profile"], "nu_local_hot": rows.tolist(),
+        "steady_residual": _steady_residual(hist, scene["run"]),
+        "time_to_steady": result["t_end"] if result.get("stopped_by") == "steady_state" else None,
+    }
+
+
+def _steady_residual(history, runc):
+    from sph_core.monitors import steady
+    return steady(history, runc) if history else None
+
+
 _CASES = {"conduction": _conduction, "taylor_green": _taylor_green,
-          "poiseuille": _poiseuille, "hydrostatic": _hydrostatic}
+          "poiseuille": _poiseuille, "hydrostatic": _hydrostatic, "cavity": _cavity}
