@@ -29,7 +29,7 @@ def terms(cfg):
         return []
     lam = "d_lam_c * " if cfg.renorm_conduction else ""
     pair = f"qwd = {lam}conduction_pair(d_vol, s_vol[b], d_k, s_k[b], d_T, s_T[b], r2, dwr, hab)\n"
-    pair += "".join(f"{'if' if i == 0 else 'elif'} s_side[b] == {i}:\n    q{i} += qwd\n" for i in range(len(SIDES)))
+    pair += "".join(f"{'if' if i == 0 else 'elif'} s_heat_side[b] == {i}:\n    q{i} += qwd\n" for i in range(len(SIDES)))
     finish = "".join(f"t_qwall[a, {i}] = q{i}\n" for i in range(len(SIDES)))
     return [Term("wall heat flux per side", "wall_heat", "Q_s = sum_a sum_(d in s) lambda_a q_ad",
                  acc={f"q{i}": "0.0" for i in range(len(SIDES))}, pair={"walls": pair}, finish=finish,
@@ -42,7 +42,7 @@ def wall_heat(sim) -> dict[str, float]:
         return {}
     sim._call("wall_heat")
     sums = sim.fluid.qwall.sum(axis=0)
-    present = set(np.unique(sim.walls.side).tolist())
+    present = set(np.unique(sim.walls.heat_side).tolist())
     return {side: float(sums[i]) for i, side in enumerate(SIDES) if i in present}
 
 
@@ -81,7 +81,9 @@ def cavity(sim) -> dict:
     """The raw data of a differentially heated cavity's metrics (converted by ``verification.metrics``).
 
     Wall heat per side; the hot wall's heat per particle row (local Nusselt
-    number); u(y) on x = Lx/2, v(x) and T(x) on y = Ly/2 at PROFILE_POINTS
+    number); the particles' volume fraction V / dx^2 at rest (1 / (sigma dx^2),
+    sigma the lattice's kernel sum: the volumes of summation density tile that
+    fraction of the domain, and every discrete flux carries it); u(y) on x = Lx/2, v(x) and T(x) on y = Ly/2 at PROFILE_POINTS
     points; and the heat flux through the mid-plane between the hot and the
     cold wall, integrated along it: sum over the line of (u_n theta - kappa
     dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold direction, the
@@ -125,6 +127,7 @@ def cavity(sim) -> dict:
         "profile_points": s.tolist(), "u_profile": u_line.tolist(),
         "v_profile": mid["v"].tolist(), "T_profile": mid["T"].tolist(),
         "midplane_heat": float(_trapezoid(flux, t * length)), "size": [lx, ly],
+        "volume_fraction": sim.lattice_volume / (P.dx * P.dx),
     }
 
 

@@ -69,8 +69,8 @@ def steady(history: dict[str, list[float]], runc: dict) -> float | None:
     span = t[-1] - t[j]
     worst = 0.0
     for key, values in history.items():
-        if key == "t":
-            continue
+        if key != "kinetic_energy" and not key.startswith("heat_"):
+            continue   # the heat content of a symmetric cavity is near zero: its relative change says nothing
         v = np.asarray(values)
         scale = max(abs(v[-1]), abs(v[j]), 1e-300)
         worst = max(worst, abs(v[-1] - v[j]) / scale / span)

@@ -8,7 +8,8 @@ delta+-SPH, Comput. Phys. Commun. 215, 110, eq. 15):
 
     dr_a = -4 h U dt sum_b [1 + R (W_ab / W(dx))^n] V_b grad_a W_ab,    R = 0.2, n = 4,
 
-with U = fluid.U_ref, capped at |dr_a| <= 0.1 h, and every transported field
+with U = fluid.U_ref or, with ``numerics.shifting_speed = "peak"``, the flow's
+present peak speed max|u| (the U_max of Sun et al.), capped at |dr_a| <= 0.1 h, and every transported field
 phi (u, v, T) corrected to the new position to first order,
 phi_a += dr_a . grad phi_a, grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab;
 with continuity density rho is such a field too (Sun et al. 2017, sec. 2.3),

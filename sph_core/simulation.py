@@ -34,7 +34,7 @@ from .assembly import compile_pass
 from .effects import buoyancy
 from .effects.body_force import uniform_body_force
 from .effects.pressure import equation_of_state
-from .effects.walls import ghost_rules
+from .effects.walls import ghost_rules, thermal_condition
 from .geometry import build_layout
 from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
 from .kernel import SUPPORT, w
@@ -153,8 +153,6 @@ class Simulation:
         walls.mx, walls.my = lay.mirror_x, lay.mirror_y
         if cfg.per_particle_h:
             walls.h = np.full(nw, P.h)
-        per_side = lambda key, fill=0.0: np.array(
-            [dom[s][key] if dom[s][key] is not None else fill for s in SIDES])[side]
         if cfg.moving:
             walls.p = np.full(nw, P.p_b)
             walls.u_wall = np.array([dom[s]["velocity"][0] for s in SIDES])[side]
@@ -166,9 +164,9 @@ class Simulation:
             for s in SIDES:
                 if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "none":
                     raise SceneError(f"domain.{s}.thermal", "a scene with conduction needs 'fixed' or 'adiabatic' walls")
-            fixed = np.array([dom[s]["thermal"] == "fixed" for s in SIDES])[side]
-            walls.k = np.where(fixed, P.k, 0.0)
-            walls.T = per_side("temperature")
+            fixed, held, walls.heat_side = thermal_condition(walls.x, walls.y, side, self.scene)
+            walls.k = np.full(nw, P.k)   # adiabatic walls too: image dummies (sph_core.effects.walls)
+            walls.T = np.where(fixed, held, 0.0)
             if "fixed_temperature_walls" in eff:
                 walls.T_wall = walls.T.copy()
         return walls
@@ -247,6 +245,7 @@ class Simulation:
         f.m = masses_for_density(rho_target, kernel_sum)
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
+        self.lattice_volume = 1.0 / float(np.median(kernel_sum))
 
     # -- one force evaluation ------------------------------------------------
     def evaluate(self, dt: float = 0.0) -> None:
@@ -299,7 +298,11 @@ class Simulation:
         f, P = self.fluid, self.params
         if f.gc is None:
             return
-        apply_shift(4.0 * P.h * self.scene["fluid"]["U_ref"] * dt, P.h, f)
+        if self.scene["numerics"]["shifting_speed"] == "peak":
+            speed = float(np.sqrt(np.max(f.u * f.u + f.v * f.v)))
+        else:
+            speed = self.scene["fluid"]["U_ref"]
+        apply_shift(4.0 * P.h * speed * dt, P.h, f)
         self.wrap_periodic()
 
     def wrap_periodic(self) -> None:

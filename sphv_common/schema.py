@@ -62,7 +62,7 @@ TOP_LEVEL = {
     "description": Field("str", "", "one line on what the scene is"),
     "case": Field(
         "str", REQUIRED, "which verification case the metrics follow",
-        choices=("conduction", "taylor_green", "poiseuille", "hydrostatic", "cavity"),
+        choices=("conduction", "taylor_green", "poiseuille", "hydrostatic", "cavity", "slot"),
     ),
     "effects": Field("strlist", REQUIRED, "physical effects the run simulates", choices=tuple(EFFECTS)),
     "resolution": Field("int", 40, "SPH particles per unit length (dx = 1/resolution)", minimum=4),
@@ -150,6 +150,8 @@ NUMERICS_SECTION = {
     "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian)",
                        choices=("renormalised", "standard")),
     "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
+    "shifting_speed": Field("str", "reference", "velocity U of the shift amplitude 4 h U dt: fluid.U_ref, or the "
+                            "flow's present peak speed max|u| (Sun et al. 2017's U_max)", choices=("reference", "peak")),
     "pressure_gradient": Field("str", "conservative", "pressure-gradient form (sph_core.effects.pressure, "
                                "sph_core.gradient_correction)", choices=("conservative", "corrected")),
 }

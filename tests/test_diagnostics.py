@@ -7,21 +7,41 @@ from sph_core.simulation import Simulation
 from .conftest import scene
 
 
-def test_wall_heat_per_side_closes_the_energy_balance_to_round_off():
-    """d/dt sum m c_p T = sum over sides of Q_s, the wall-fluid pair terms of the energy equation."""
-    sim = Simulation(scene("conduction", "resolution=20",
+def _box_heat(resolution):
+    sim = Simulation(scene("conduction", f"resolution={resolution}",
                            "effects=['conduction', 'fixed_temperature_walls', 'adiabatic_walls']",
                            "domain.left.temperature=0.5", "domain.right.temperature=-0.5",
                            "domain.bottom.thermal='adiabatic'", "domain.top.thermal='adiabatic'"))
     f = sim.fluid
-    f.T[:] = 0.2 * np.sin(3 * f.x) * np.cos(2 * f.y)
+    # conduction's linear profile plus a mode with zero normal gradient on the adiabatic walls
+    f.T[:] = 0.5 - f.x + 0.2 * np.sin(3 * f.x) * np.cos(np.pi * f.y)
     sim.evaluate()
-    q = diagnostics.wall_heat(sim)
+    return sim, diagnostics.wall_heat(sim)
+
+
+def test_wall_heat_per_side_closes_the_energy_balance_to_round_off():
+    """d/dt sum m c_p T = sum over sides of Q_s, the wall-fluid pair terms of the energy equation;
+    the extra mode carries no net heat through the hot and cold walls, so they pass k dtheta."""
+    sim, q = _box_heat(20)
+    f = sim.fluid
     assert set(q) == {"left", "right", "bottom", "top"}
-    assert q["bottom"] == 0.0 and q["top"] == 0.0          # adiabatic: k = 0 on their dummies
-    assert q["left"] > 0 > q["right"]                      # heat in from the hot wall, out at the cold one
+    k = sim.params.k
+    assert abs(q["left"] / k - 1.0) < 1e-12 and abs(q["right"] / k + 1.0) < 1e-12
     rate = float(np.sum(f.m * f.dT))
     assert abs(rate - sum(q.values())) <= 1e-12 * (abs(q["left"]) + abs(q["right"]))
+
+
+def test_adiabatic_walls_leak_at_truncation_order():
+    """Image dummies make an adiabatic wall's flux zero only to truncation error: each adiabatic
+    side passed 1.26 % of the hot wall's heat at 20 per side and 0.65 % at 40 (first order). The
+    test asks of each side the issue's 0.5 % energy balance at 100 per side, scaled to 20 at first
+    order (2.5 %), and a fall by at least 1.8 on halving dx."""
+    leak = []
+    for res in (20, 40):
+        _, q = _box_heat(res)
+        leak.append(max(abs(q["bottom"]), abs(q["top"])) / abs(q["left"]))
+    assert leak[0] <= 0.005 * 100 / 20
+    assert leak[1] <= leak[0] / 1.8
 
 
 def test_probe_samples_a_linear_field_exactly_along_a_line():

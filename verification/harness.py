@@ -67,7 +67,7 @@ def plan(suite) -> list[Run]:
         digest = solver.digest()
         for level in case.levels:
             scene = load_scene(case.scene, case.overrides + [f"{solver.level_key}={level}"])
-            h = scene_hash(scene)
+            h = solver.scene_hash(scene)
             runs.append(Run(case.id, case.solver, level, h, run_key(case.solver, h, level, digest), digest, scene))
     return runs
 
@@ -90,11 +90,11 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
             if rec is not None:
                 run.record, run.source = rec, "store"
                 if _records_for(suite, records, run) and records.get(run.case_id, run.level, run.scene_hash,
-                                                                     run.digest)[1] != "fresh":
+                                                                     run.digest, get(run.solver).scene_hash)[1] != "fresh":
                     records.put(run.case_id, run.level, run.key, rec)     # the records follow the store
                 continue
             if records is not None:
-                rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest)
+                rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest, get(run.solver).scene_hash)
                 if rec is not None and not (state == "stale" and suite.stale == "recompute"):
                     run.record, run.source, run.stale = rec, "record", state == "stale"
                     if run.stale:

@@ -17,15 +17,24 @@ Every metric compares the particles with an exact solution of
   at or beyond a wall line).
 * cavity (from the run's ``cavity`` diagnostics, :func:`sph_core.diagnostics.cavity`),
   de Vahl Davis' (1983) definitions, velocities in kappa/L (:mod:`sphv_common.units`):
-  ``nu_hot``, ``nu_cold`` = Q L / (k dtheta H), Q the heat the hot wall passes in and the
+  ``nu_hot``, ``nu_cold`` = Q L / (k phi dtheta H), Q the heat the hot wall passes in and the
   cold wall takes out, from the energy equation's own wall-fluid pair terms (so that
-  d/dt sum m c_p T = Q_hot + Q_cold holds to round-off), H the wall length, L the
-  distance between them; ``energy_imbalance`` = |nu_hot - nu_cold| / nu_hot;
+  d/dt sum m c_p T = sum of the walls' Q holds to round-off), H the wall length, L the
+  distance between them, and phi = V/dx^2 the particles' volume fraction at rest: with
+  summation density the particle volumes are 1/sigma, and they tile phi of the domain
+  (phi = 1/1.0105 at h = 1.3 dx), so the discrete fluid's heat capacity per unit area
+  and every pair flux of an exact linear profile carry phi (pure conduction gives
+  Q = phi k dtheta H / L exactly); dividing by the fluid's own conductive flux makes
+  the conduction limit 1. ``nu_hot_raw`` is Q L / (k dtheta H), without phi; ``energy_imbalance`` = |nu_hot - nu_cold| / nu_hot;
   ``nu_mid``, the heat flux through the mid-plane (convective plus conductive) on the
   same scale; the local hot-wall Nu per particle row with ``nu_max``, ``y_nu_max``,
   ``nu_min``; ``u_max`` (``y_u_max``) on x = Lx/2 and ``v_max`` (``x_v_max``) on
   y = Ly/2, each refined by a parabola through the sampled maximum and its
   neighbours, and the profiles u(y), v(x), T(x) at the reference's 101 points.
+* slot (hot wall theta = 1/2 at x = 0, cold -1/2 at x = 1, periodic along gravity):
+  ``v_profile_rel_error`` = max_a |v_a - v(x_a)| / max |v|, with the exact steady
+  Boussinesq profile v(x) = (x^3/6 - x^2/4 + x/12) / nu in buoyant units (from
+  nu v'' = -theta, theta = 1/2 - x, no net flux), and ``u_rms_over_vmax``.
 """
 from __future__ import annotations
 
@@ -108,10 +117,10 @@ def _cavity(scene, f, result):
     lx, ly = c["size"]
     vertical = c["hot"] in ("left", "right")
     wall_len, gap = (ly, lx) if vertical else (lx, ly)
-    scale = c["k"] * c["dtheta"] * wall_len / gap
+    scale = c["k"] * c["volume_fraction"] * c["dtheta"] * wall_len / gap
     nu_hot = c["wall_heat"][c["hot"]] / scale
     nu_cold = -c["wall_heat"][c["cold"]] / scale
-    rows = np.asarray(c["hot_rows_heat"]) / (c["k"] * c["dtheta"] * c["dx"] / gap)
+    rows = np.asarray(c["hot_rows_heat"]) / (c["k"] * c["volume_fraction"] * c["dtheta"] * c["dx"] / gap)
     s_rows = (np.arange(rows.size) + 0.5) * c["dx"]
     y_nmax, nu_max = _parabola_peak(s_rows, rows, int(np.argmax(rows)))
     pts = np.asarray(c["profile_points"])
@@ -123,6 +132,7 @@ def _cavity(scene, f, result):
     hist = result.get("history") or {}
     return {
         "nu_hot": nu_hot, "nu_cold": nu_cold, "energy_imbalance": abs(nu_hot - nu_cold) / abs(nu_hot),
+        "nu_hot_raw": nu_hot * c["volume_fraction"],
         "nu_mid": c["midplane_heat"] / (c["kappa"] * c["dtheta"] * wall_len / gap),
         "nu_max": nu_max, "y_nu_max": y_nmax, "nu_min": float(rows.min()),
         "u_max": u_max, "y_u_max": y_u, "v_max": v_max, "x_v_max": x_v,
@@ -133,10 +143,21 @@ def _cavity(scene, f, result):
     }
 
 
+def _slot(scene, f, result):
+    nu = result["parameters"]["nu"]
+    x = f["x"]
+    exact = (x ** 3 / 6 - x ** 2 / 4 + x / 12) / nu
+    s = np.linspace(0.0, 1.0, 2001)
+    peak = float(np.max(np.abs((s ** 3 / 6 - s ** 2 / 4 + s / 12) / nu)))
+    return {"v_profile_rel_error": float(np.max(np.abs(f["v"] - exact)) / peak),
+            "u_rms_over_vmax": float(np.sqrt(np.mean(f["u"] ** 2)) / peak)}
+
+
 def _steady_residual(history, runc):
     from sph_core.monitors import steady
     return steady(history, runc) if history else None
 
 
 _CASES = {"conduction": _conduction, "taylor_green": _taylor_green,
-          "poiseuille": _poiseuille, "hydrostatic": _hydrostatic, "cavity": _cavity}
+          "poiseuille": _poiseuille, "hydrostatic": _hydrostatic, "cavity": _cavity,
+          "slot": _slot}

@@ -14,7 +14,11 @@ more entry. Each entry gives:
 * ``refuses(scene)`` -- None, or why this solver cannot run the scene yet
   (the case is then reported "not available: <reason>");
 * ``compute(scene, threads, use_cache)`` -- the result record, i.e.
-  result.json without snapshots.
+  result.json without snapshots;
+* ``reads`` -- the parts of a resolved scene that decide the solver's numbers
+  (:meth:`Solver.scene_hash` hashes only these): the FV reference reads no SPH
+  numerics and no run control, the SPH core no ``reference`` table, and neither
+  an output cadence. A new SPH key then leaves the committed FiPy records valid.
 """
 from __future__ import annotations
 
@@ -37,6 +41,21 @@ class Solver:
     name: str
     level_key: str
     module: str          # "package.module" holding digest(), refuses(), compute()
+    reads: tuple[str, ...] = ()          # scene sections that decide the numbers (() = all)
+    ignores: tuple[str, ...] = ()        # dotted keys within them that do not (output control)
+
+    def relevant(self, scene: dict) -> dict:
+        """The part of a resolved scene this solver's numbers depend on."""
+        part = {k: v for k, v in scene.items() if not self.reads or k in self.reads}
+        for dotted in self.ignores:
+            section, _, key = dotted.partition(".")
+            if isinstance(part.get(section), dict) and key in part[section]:
+                part[section] = {k: v for k, v in part[section].items() if k != key}
+        return part
+
+    def scene_hash(self, scene: dict) -> str:
+        from sphv_common.provenance import scene_hash
+        return scene_hash(self.relevant(scene))
 
     def _mod(self):
         return importlib.import_module(self.module)
@@ -52,8 +71,13 @@ class Solver:
 
 
 SOLVERS = {
-    "sph": Solver("sph", "resolution", "verification.solvers"),
-    "fv": Solver("fv", "reference.grid", "verification.solvers_fv"),
+    "sph": Solver("sph", "resolution", "verification.solvers",
+                  reads=("case", "effects", "resolution", "domain", "fluid", "body_force", "initial", "run",
+                         "numerics"),
+                  ignores=("run.output_every", "run.checkpoint_every")),
+    "fv": Solver("fv", "reference.grid", "verification.solvers_fv",
+                 reads=("case", "effects", "domain", "fluid", "body_force", "reference"),
+                 ignores=("reference.checkpoint_every",)),
 }
 
 

@@ -88,12 +88,16 @@ class Records:
     def path(self, case_id: str, level: int) -> Path:
         return self.folder / case_id / f"{level}.json"
 
-    def get(self, case_id: str, level: int, scene_hash: str, digest: str) -> tuple[dict | None, str]:
-        """(record, state): 'fresh', 'stale' (digest differs), 'missing' (none, or another scene) or 'damaged'."""
+    def get(self, case_id: str, level: int, scene_hash: str, digest: str, rehash=None) -> tuple[dict | None, str]:
+        """(record, state): 'fresh', 'stale' (digest differs), 'missing' (none, or another scene) or 'damaged'.
+
+        ``rehash``: the solver's hash of the scene part it reads (``Solver.scene_hash``); a
+        record matches when that hash of its stored scene equals ``scene_hash``."""
         record, state = _read_entry(self.path(case_id, level))
         if record is None:
             return None, state
-        if record.get("scene_hash") != scene_hash:
+        stored = record.get("scene")
+        if record.get("scene_hash") != scene_hash and not (rehash and stored and rehash(stored) == scene_hash):
             return None, "missing"
         return record, "fresh" if record.get("harness", {}).get("digest") == digest else "stale"
 

@@ -20,9 +20,16 @@ fluid about a kernel radius inside and so misplaces the wall by O(h), the
 linear fit is exact for linear fields and keeps the wall condition second
 order. The no-slip ghost velocity enters the viscous term, the dummy pressure
 the pressure term, and the continuity equation sees a ghost velocity of its
-own (:func:`ghost_rules`). An adiabatic wall is one whose dummies have
-conductivity 0, so the harmonic-mean pair flux of :mod:`.conduction` vanishes;
-its dummies' temperature is the symmetric ghost T(x_m).
+own (:func:`ghost_rules`). An adiabatic wall is a mirror plane of the
+temperature field: its dummies carry the fluid's conductivity and the
+symmetric ghost T(x_m) (the image method for a Neumann condition; Marrone et
+al. 2011, sec. 4), so the Laplacian next to it is that of the full
+neighbourhood and a field that varies along the wall is an exact state of it.
+Giving them conductivity 0 instead (zero pair flux, heat conserved to
+round-off) leaves a one-sided operator: pure conduction between a hot and a
+cold wall then settled at Nu = 0.969 instead of 1 at 20 per side. With the
+image the flux through an adiabatic wall is zero to truncation error, and the
+diagnostics report it (:mod:`..diagnostics`).
 """
 from numba import njit
 
@@ -79,6 +86,37 @@ t_vol[a] = d_m / t_rho[a]
                  imports={"sph_core.effects.walls": "wall_pressure", "sph_core.effects.pressure": "inverse_eos"})]
 
 
+def thermal_condition(x, y, side, scene):
+    """(fixed, T_wall, side) per dummy: whether it carries a fixed-temperature wall's condition, that
+    wall's temperature, and the side whose condition it carries (its heat is that wall's).
+
+    A dummy behind one wall takes that wall's condition. A corner dummy, behind a
+    fixed and an adiabatic wall, is the image across the adiabatic wall of a
+    fixed wall's dummy (the adiabatic wall is a mirror plane of the temperature
+    field), so it carries the fixed wall's condition and conductivity; without
+    this the fluid next to such a corner loses the heat of the corner's dummies
+    (the hot-wall Nusselt number of pure conduction came out 1.1 % low at 20
+    per side). Behind two fixed walls it keeps its own side's.
+    """
+    import numpy as np
+
+    from sphv_common.schema import SIDES
+    dom = scene["domain"]
+    lx, ly = dom["size"]
+    kind = {s: dom[s]["thermal"] for s in SIDES}
+    temp = {s: dom[s]["temperature"] if dom[s]["temperature"] is not None else 0.0 for s in SIDES}
+    own = np.array(SIDES)[side]
+    other = np.where(np.isin(own, ("left", "right")),
+                     np.where(y < 0, "bottom", np.where(y > ly, "top", "")),
+                     np.where(x < 0, "left", np.where(x > lx, "right", "")))
+    fixed = np.array([kind[s] == "fixed" for s in own])
+    other_fixed = np.array([o != "" and kind[o] == "fixed" for o in other])
+    use_other = ~fixed & other_fixed
+    held = np.array([temp[o] if u else temp[s] for s, o, u in zip(own, other, use_other)])
+    carried = np.array([SIDES.index(o) if u else SIDES.index(s) for s, o, u in zip(own, other, use_other)])
+    return fixed | other_fixed, held, carried
+
+
 def ghost_rules(walls, cfg, scene):
     """How each dummy's ghost values follow from the fluid fit at its mirror point x_m.
 
@@ -99,15 +137,12 @@ def ghost_rules(walls, cfg, scene):
       ghosts that Marrone et al. 2011, sec. 4, use for the continuity equation);
     * ``T``: 2 T_wall - T(x_m) on a fixed-temperature wall, T(x_m) on an
       adiabatic one (the symmetric ghost: zero normal gradient at the wall).
-      Conduction does not see an adiabatic dummy's T (its k is 0), but the
-      shifting gradient does, and so would any temperature-dependent property.
 
     A dummy behind two walls (a corner) was mirrored across both, and takes
-    the rule of the side it belongs to (:mod:`..geometry`).
+    the velocity rules of both (each normal component antisymmetric) and the
+    thermal condition of :func:`thermal_condition`.
     """
     import numpy as np
-
-    from sphv_common.schema import SIDES
     n = walls.n
     minus, plus, zero = -np.ones(n), np.ones(n), np.zeros(n)
     fields, rules = {}, []
@@ -119,9 +154,7 @@ def ghost_rules(walls, cfg, scene):
             rules += [("ud", "u", np.where(behind_x, 2.0 * walls.u_wall, zero), np.where(behind_x, minus, plus)),
                       ("vd", "v", np.where(behind_y, 2.0 * walls.v_wall, zero), np.where(behind_y, minus, plus))]
     if cfg.thermal:
-        dom = scene["domain"]
-        fixed = np.array([dom[s]["thermal"] == "fixed" for s in SIDES])[walls.side]
-        held = walls.T_wall if walls.T_wall is not None else walls.T.copy()
+        fixed, held, _ = thermal_condition(walls.x, walls.y, walls.side, scene)
         fields["T"] = np.where(fixed, held, 0.0)
         rules.append(("T", "T", np.where(fixed, 2.0 * held, zero), np.where(fixed, minus, plus)))
     return fields, rules
