@@ -5,7 +5,8 @@ warm-up (so JIT compilation and cache loading are excluded; the compile or
 cache-load time of the first force evaluation is reported apart), repeats
 ``--repeats`` times and reports the median particle-steps per second and pair
 interactions per second (pairs within 2h, counted once per step for one pass;
-each step runs the density and the rates pass over them). The per-effect cost
+each step runs the density and the rates pass over them). The Boussinesq
+cavity as shipped follows at the same sizes (its pairs: fluid-fluid only). The per-effect cost
 is the median time per particle-step of scene variants that add one effect
 at a time. Where PySPH is importable (or ``--pysph-python`` names an
 interpreter that has it), its own Taylor-Green example runs beside ours with
@@ -48,7 +49,10 @@ def _pairs(sim: Simulation) -> int:
     f, h = sim.fluid, sim.params.h
     from scipy.spatial import cKDTree
     lx, ly = sim.layout.size
-    tree = cKDTree(np.column_stack([f.x % lx, f.y % ly]), boxsize=[lx, ly])
+    if all(sim.layout.periodic):
+        tree = cKDTree(np.column_stack([f.x % lx, f.y % ly]), boxsize=[lx, ly])
+    else:   # a walled box: fluid-fluid pairs only (the fluid-wall pairs come on top)
+        tree = cKDTree(np.column_stack([f.x, f.y]))
     return int(tree.count_neighbors(tree, SUPPORT * h * (1 - 1e-12)) - f.n)
 
 
@@ -59,9 +63,16 @@ def _time_steps(sim: Simulation, steps: int) -> float:
     return time.perf_counter() - t0
 
 
-def measure(resolution: int, threads: int, steps: int, repeats: int, extra=()) -> dict:
+CAVITY = SCENE_DIR / "cavity_boussinesq.toml"
+"""The Boussinesq cavity as shipped (issue #8): walls, buoyancy, conduction, shifting, Ra 1e5."""
+
+
+def measure(resolution: int, threads: int, steps: int, repeats: int, extra=(), scene_file=None) -> dict:
     numba.set_num_threads(threads)
-    scene = load_scene(SCENE, [*BASE_OVERRIDES, f"resolution={resolution}", *extra])
+    if scene_file is None:
+        scene = load_scene(SCENE, [*BASE_OVERRIDES, f"resolution={resolution}", *extra])
+    else:
+        scene = load_scene(scene_file, [f"resolution={resolution}", *extra])
     t0 = time.perf_counter()
     sim = Simulation(scene)
     first = time.perf_counter() - t0
@@ -129,6 +140,18 @@ def main(args) -> int:
             print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
                   f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}")
     out["numba_threading_layer"] = numba.threading_layer()
+    print(f"\nBoussinesq cavity as shipped (Ra 1e5, walls, buoyancy, conduction, shifting), "
+          f"{args.steps} steps x {args.repeats} repeats:")
+    out["cavity"] = []
+    for n in sizes:
+        res = int(round(math.sqrt(n)))
+        for t in threads:
+            if t > numba.config.NUMBA_NUM_THREADS:
+                continue
+            m = measure(res, t, args.steps, args.repeats, ["fluid.Ra=1e5"], scene_file=CAVITY)
+            out["cavity"].append(m)
+            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
+                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}")
     res = int(round(math.sqrt(sizes[0])))
     t = max(threads)
     t = min(t, numba.config.NUMBA_NUM_THREADS)
