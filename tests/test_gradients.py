@@ -11,18 +11,11 @@ from .conftest import scene
 def _linear_pressure_force(form):
     """(a_x, a_y, rho) of particles >= 3h from the seam of a periodic box whose pressure is
     p = 2 + 0.3 x + 0.2 y, on a lattice disordered by 0.25 dx."""
-    sim = Simulation(scene("taylor_green", "resolution=40", "effects=['pressure']", "numerics.shifting=none",
-                           f"numerics.pressure_gradient={form}", "numerics.h_over_dx=1.3"))
+    sim, inside = _disordered_box("effects=['pressure']", "numerics.shifting=none",
+                                  f"numerics.pressure_gradient={form}", "numerics.h_over_dx=1.3", seed=7)
     f = sim.fluid
-    rng = np.random.default_rng(7)
-    f.x += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
-    f.y += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
-    sim.wrap_periodic()
-    sim.evaluate()
     f.p[:] = 2.0 + 0.3 * f.x + 0.2 * f.y
     sim.rates()
-    margin = 3.0 * sim.params.h
-    inside = (f.x > margin) & (f.x < 1 - margin) & (f.y > margin) & (f.y < 1 - margin)
     return f.ax[inside], f.ay[inside], f.rho[inside]
 
 
@@ -55,12 +48,12 @@ def test_shift_carries_continuity_density_and_velocity_to_first_order():
     np.testing.assert_allclose(v, -lin(x, y), rtol=1e-14)
 
 
-def _disordered_box(*overrides):
-    """A periodic Taylor-Green box (continuity, corrected gradients, shifting) on a lattice
-    disordered by 0.25 dx, and the mask of its particles >= 3h from the seam."""
+def _disordered_box(*overrides, seed=11):
+    """A periodic Taylor-Green box (as shipped, with ``overrides``) on a lattice disordered by
+    0.25 dx, evaluated, and the mask of its particles >= 3h from the seam."""
     sim = Simulation(scene("taylor_green", "resolution=40", *overrides))
     f = sim.fluid
-    rng = np.random.default_rng(11)
+    rng = np.random.default_rng(seed)
     f.x += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
     f.y += 0.25 * sim.params.dx * rng.uniform(-1, 1, f.n)
     sim.wrap_periodic()
