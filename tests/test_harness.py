@@ -40,7 +40,7 @@ metrics = ["l2_rel_error"]
   reason = "the scheme is second order; 1 is a loose floor for the test"
 [[case]]
 id = "sph.cavity"
-scene = "cavity_boussinesq"
+scene = "cavity_nonboussinesq"
 solver = "sph"
 levels = [10]
 metrics = ["nu_hot"]
@@ -48,7 +48,7 @@ metrics = ["nu_hot"]
   metric = "nu_hot"
   reference = {{ table = "converged_boussinesq", Ra = 1e4, quantity = "nu_avg" }}
   tolerance = 0.01
-  reason = "issue #8 goal; here only to show a pending case"
+  reason = "issue #9 goal; here only to show a pending case (the SPH core refuses the non-Boussinesq effect)"
 '''
 
 
@@ -134,8 +134,9 @@ def test_a_result_moved_past_its_tolerance_fails_and_exit_1_names_it(tmp_path):
     finest = next(r for r in summary["gates"][0]["runs"] if r["level"] == 16)
     # move the finest result past its bound (0.05), with a valid checksum: the store serves it as is
     store = RunStore(store_dir)
-    entry = next(p for p in store_dir.rglob("*.json") if json.loads(p.read_text())["record"]["scene_hash"]
-                 == finest["scene_hash"])
+    from verification.solvers import get
+    entry = next(p for p in store_dir.rglob("*.json")
+                 if get("sph").scene_hash(json.loads(p.read_text())["record"]["scene"]) == finest["scene_hash"])
     key = json.loads(entry.read_text())["key"]
     rec, _ = store.get(key)
     rec["metrics"]["l2_rel_error"] = 0.06
@@ -220,7 +221,7 @@ def test_converge_command_reports_order_and_gci(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("l2_rel_error"))
     assert float(line.split()[4]) > 1.0          # observed order (Celik) of the error
-    proc = _sphv("converge", "cavity_boussinesq", "--levels", "10,20,40", "--store", str(tmp_path / "s"))
+    proc = _sphv("converge", "cavity_nonboussinesq", "--levels", "10,20,40", "--store", str(tmp_path / "s"))
     assert proc.returncode == 2 and "not available" in proc.stdout
 
 
