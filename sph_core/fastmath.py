@@ -15,6 +15,3 @@ FASTMATH = False if os.environ.get("SPHV_FASTMATH") == "0" else {"nsz", "arcp", 
 """``SPHV_FASTMATH=0`` compiles strict IEEE arithmetic instead, in which the order of every sum is
 the source's: the bit-level comparison with a stored baseline (tests/test_baselines.py) uses it."""
 
-FASTMATH_NO_MONITOR = False if os.environ.get("SPHV_FASTMATH") == "0" else True
-"""Full fast-math, for loops whose results no monitor reads and no NaN check depends on: the
-neighbour-list builder (a NaN position is caught by the monitors on the state arrays)."""
