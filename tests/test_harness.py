@@ -154,10 +154,22 @@ def test_worker_processes_give_the_in_process_results(tmp_path):
     suite = load_suite(str(_tiny(tmp_path, levels=(8, 10, 12))))
     serial, gs = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "a"), log=lambda s: None)
     pool, gp = run_suite(suite, LocalExecutor(jobs=2), RunStore(tmp_path / "b"), log=lambda s: None)
+    # Equal to round-off, not bit for bit: on a cold JIT cache (a fresh clone) the parent compiles each
+    # pass itself while the workers may load another compilation, and under fast-math reassociation
+    # two compilations of one pass have been seen to differ by 1 ulp in a metric (CI, 2026-12-15).
     for a, b in zip(serial, pool):
         if a.record is not None:
-            assert a.record["metrics"] == b.record["metrics"] and b.record["threads"] == 1
-    assert [g["value"] for g in gs] == [g["value"] for g in gp]
+            assert b.record["threads"] == 1
+            assert a.record["metrics"].keys() == b.record["metrics"].keys()
+            for key, value in a.record["metrics"].items():
+                other = b.record["metrics"][key]
+                if isinstance(value, float):
+                    assert value == pytest.approx(other, rel=1e-12, abs=1e-300), key
+                else:
+                    assert value == other, key
+    for x, y in zip(gs, gp):
+        assert (x["value"] == y["value"]) if not isinstance(x["value"], float) else \
+            x["value"] == pytest.approx(y["value"], rel=1e-12)
 
 
 def test_dask_local_cluster_gives_the_local_results(tmp_path):
