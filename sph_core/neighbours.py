@@ -162,15 +162,6 @@ def _wrap_axis(j, n, period):
 
 
 @njit(inline="always", cache=True)
-def home_cell(x, y, grid):
-    """(ix, iy) of the cell holding the point (x, y)."""
-    x0, y0, cx, cy, nx, ny, px, py = grid
-    ix = min(max(int((x - x0) / cx), 0), nx - 1)
-    iy = min(max(int((y - y0) / cy), 0), ny - 1)
-    return ix, iy
-
-
-@njit(inline="always", cache=True)
 def minimum_image(r, period, inv_period):
     """The separation r on an axis of length ``period`` mapped into [-period/2, period/2]
     (``inv_period = 0`` on a bounded axis leaves r unchanged)."""

@@ -61,12 +61,6 @@ def mls_linear(m0, mx, my, mxx, mxy, myy, f0, fx, fy, fallback):
     return det_a / det
 
 
-@njit(inline="always", cache=True)
-def ghost_value(wall_value, mirror_value):
-    """2 * wall value - fluid value at the mirror point (no-slip / fixed T)."""
-    return 2.0 * wall_value - mirror_value
-
-
 def terms(cfg):
     """The dummy pressure of the wall condition: a pass over the dummies gathering from the fluid."""
     from ..assembly import Term
