@@ -15,3 +15,7 @@ FASTMATH = False if os.environ.get("SPHV_FASTMATH") == "0" else {"nsz", "arcp", 
 """``SPHV_FASTMATH=0`` compiles strict IEEE arithmetic instead, in which the order of every sum is
 the source's: the bit-level comparison with a stored baseline (tests/test_baselines.py) uses it."""
 
+FASTMATH_LISTS = False if os.environ.get("SPHV_FASTMATH") == "0" else True
+"""Full fast-math for the neighbour-list builder alone: its output is integer (which points lie
+within the support), no monitor reads it, and a NaN position is caught by the monitors on the
+state arrays; nnan and ninf there let LLVM vectorise the compaction."""

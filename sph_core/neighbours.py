@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from .fastmath import FASTMATH
+from .fastmath import FASTMATH_LISTS
 
 
 @dataclass(frozen=True)
@@ -183,7 +183,7 @@ def inverse_periods(grid: "CellGrid") -> tuple[float, float]:
             1.0 / grid.period_y if grid.period_y > 0.0 else 0.0)
 
 
-@njit(parallel=True, cache=True, fastmath=FASTMATH)
+@njit(parallel=True, cache=True, fastmath=FASTMATH_LISTS)
 def _fill_lists(grid, radius2, x, y, start, src_x, src_y, src_start, self_set, h, src_h, out):
     """Indices of the source points closer than sqrt(radius2) to every point of (x, y),
     or, with per-particle smoothing lengths ``h``, ``src_h``, closer than the pair
