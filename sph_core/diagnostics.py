@@ -97,7 +97,7 @@ def cavity(sim) -> dict:
     s = np.linspace(0.0, 1.0, PROFILE_POINTS)
     u_line = sample(sim, np.full_like(s, 0.5 * lx), s * ly, ["u"])["u"]
     mid = sample(sim, s * lx, np.full_like(s, 0.5 * ly), ["v", "T"])
-    sim._call("wall_heat")
+    heat = wall_heat(sim)   # fills the per-particle wall heat used for the local Nusselt number
     side = SIDES.index(hot)
     along = f.y if hot in ("left", "right") else f.x
     rows = np.rint(along / P.dx - 0.5).astype(int)
@@ -122,7 +122,7 @@ def cavity(sim) -> dict:
     flux = sign * (at[normal] * at["T"] - P.kappa * grad)
     return {
         "hot": hot, "cold": cold, "dtheta": fixed[hot] - fixed[cold], "k": P.k, "kappa": P.kappa,
-        "wall_heat": wall_heat(sim),
+        "wall_heat": heat,
         "hot_rows_heat": q_rows.tolist(), "dx": P.dx,
         "profile_points": s.tolist(), "u_profile": u_line.tolist(),
         "v_profile": mid["v"].tolist(), "T_profile": mid["T"].tolist(),

@@ -49,7 +49,6 @@ class Config:
     shifting: bool
     renorm_viscosity: bool
     renorm_conduction: bool
-    no_slip: bool
     per_particle_h: bool
     buoyant: bool = False
     initial: bool = False
@@ -65,7 +64,6 @@ class Config:
             kgc=moving and num["pressure_gradient"] == "corrected",
             shifting=moving and num["shifting"] == "fickian",
             renorm_viscosity=renorm and "viscosity" in eff, renorm_conduction=renorm and "conduction" in eff,
-            no_slip="no_slip_walls" in eff,
             per_particle_h=num.get("smoothing_length", "uniform") == "per_particle",
             buoyant="buoyancy_boussinesq" in eff,
         )
