@@ -91,6 +91,6 @@ def test_vertical_slot_matches_the_exact_cubic_within_one_percent():
 
 def test_conduction_limit_at_ra_10():
     """Issue #8 must-show 5: at Ra = 10 nu_hot within 0.5 % of pure conduction (1 in a unit square);
-    measured 0.9964 at 20 per side (0.964 before the adiabatic walls became image walls)."""
+    measured 0.9988 at 20 per side (0.964 before the adiabatic walls became image walls)."""
     result, _ = run_case("cavity_boussinesq", "resolution=20", "fluid.Ra=10", "run.t_end=10", threads=1)
     assert abs(result["metrics"]["nu_hot"] - 1.0) <= 0.005

@@ -89,11 +89,13 @@ def get(name: str) -> Solver:
 
 @lru_cache(maxsize=1)
 def digest() -> str:
-    """SPH solver source digest plus the metric and exact-solution modules that turn particles into numbers."""
+    """SPH solver source digest plus the metric and exact-solution modules that turn particles into numbers,
+    and the buoyant units the SPH parameters are derived from."""
     from sph_core.jit_cache import source_digest
     h = hashlib.sha256(source_digest().encode())
     for name in ("metrics.py", "analytic.py"):
         h.update((HERE / name).read_bytes())
+    h.update((HERE.parent / "sphv_common" / "units.py").read_bytes())   # nu, kappa of buoyancy scenes
     return "sph-" + h.hexdigest()[:16]
 
 
