@@ -200,12 +200,15 @@ def test_sigkill_part_way_then_restart_recomputes_only_the_unfinished(tmp_path):
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT,
                             start_new_session=True)
     deadline = time.time() + 120
-    while time.time() < deadline and not list(store_dir.rglob("*.json")):
+    def entries():   # finished store entries; an atomic write's temporary file is ".NAME.json.tmp*.json"
+        return [p for p in store_dir.rglob("*.json") if not p.name.startswith(".")]
+
+    while time.time() < deadline and not entries():
         time.sleep(0.02)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL
-    done = len(list(store_dir.rglob("*.json")))
+    done = len(entries())
     assert 1 <= done < 3, "the kill should land part-way"
     again = _sphv("verify", "--suite", str(suite_path), "--out", str(tmp_path / "o"), "--store", str(store_dir))
     assert again.returncode == 0, again.stdout + again.stderr
