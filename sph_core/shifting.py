@@ -6,9 +6,20 @@ shift moves each particle down the gradient of particle concentration
 (Lind et al. 2012, J. Comput. Phys. 231, 1499; in the form of Sun et al. 2017,
 delta+-SPH, Comput. Phys. Commun. 215, 110, eq. 15):
 
-    dr_a = -4 h U dt sum_b [1 + R (W_ab / W(dx))^n] V_b grad_a W_ab,    R = 0.2, n = 4,
+    dr_a = -4 h U dt V0 sum_b [1 + R (W_ab / W(dx))^n] grad_a W_ab,    R = 0.2, n = 4,
 
-with U = fluid.U_ref or, with ``numerics.shifting_speed = "peak"``, the flow's
+the sum running over fluid and wall particles alike, each counted with the
+volume V0 = 1 / sum_b W_ab of the initial lattice (``Simulation.lattice_volume``):
+the shift follows the gradient of the particle concentration, a count of
+neighbours, so that the initial lattice, wall layers included, is its fixed
+point. Weighting a neighbour with its own volume V_b = m_b / rho_b instead
+reads the fluid-wall seam as a concentration jump: the fluid's lattice volume
+is 1/sum W = 0.99 dx^2 at h = 1.3 dx, the dummies' dx^2, and the first fluid
+row was pushed off the wall from t = 0 on (in the vertical slot at 80 across,
+V0 sum grad W was -0.41 on the first row and -0.03 on the second, now zero to
+round-off); in the Boussinesq cavity at Ra 1e4, 40 per side, the energy
+imbalance |nu_hot - nu_cold| / nu_hot fell from 3.2 % to 0.40 %.
+With U = fluid.U_ref or, with ``numerics.shifting_speed = "peak"``, the flow's
 present peak speed max|u| (the U_max of Sun et al.), capped at |dr_a| <= 0.1 h, and every transported field
 phi (u, v, T) corrected to the new position to first order,
 phi_a += dr_a . grad phi_a, grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab;
@@ -74,8 +85,8 @@ def terms(cfg):
 gsx = s_vol[b] * rx * dwr
 gsy = s_vol[b] * ry * dwr
 sw = shift_weight(wab, prm_inv_w_dx)
-c0x += sw * gsx
-c0y += sw * gsy
+c0x += sw * rx * dwr
+c0y += sw * ry * dwr
 du = s_u[b] - d_u
 dv = s_v[b] - d_v
 g00 += du * gsx
@@ -84,7 +95,7 @@ g10 += dv * gsx
 g11 += dv * gsy
 """
     acc = ["c0x", "c0y", "g00", "g01", "g10", "g11"]
-    finish = "t_gc[a, 0] = c0x\nt_gc[a, 1] = c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
+    finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
     if cfg.thermal:
         pair += "dtt = s_T[b] - d_T\ng20 += dtt * gsx\ng21 += dtt * gsy\n"
         acc += ["g20", "g21"]

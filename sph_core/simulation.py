@@ -82,7 +82,7 @@ class Simulation:
         self.fluid = self._build_fluid(lay, eff)
         self.walls = self._build_walls(lay, eff) if cfg.walls else None
         self.prm = SimpleNamespace(eta=P.eta, delta_hc0=P.delta_hc0, inv_w_dx=1.0 / w(P.dx * P.dx, P.h),
-                                   p_b=P.p_b, rho0=P.rho0, c0=P.c0)
+                                   p_b=P.p_b, rho0=P.rho0, c0=P.c0, v_lat=P.dx * P.dx)
         # room for twice the neighbours of a square lattice (rows grow if ever short)
         n, capacity = self.fluid.n, int(2.0 * math.pi * (SUPPORT * P.h / P.dx) ** 2) + 8
         self.fluid_nbrs = NeighbourLists(n, capacity)
@@ -246,6 +246,7 @@ class Simulation:
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
         self.lattice_volume = 1.0 / float(np.median(kernel_sum))
+        self.prm.v_lat = self.lattice_volume
 
     # -- one force evaluation ------------------------------------------------
     def evaluate(self, dt: float = 0.0) -> None:

@@ -42,6 +42,15 @@ tangential velocity does not vary along the wall, so fix 3 changes only the roun
 wall-normal velocity and, through it, the density at 1e-8: such a case is held to 1e-6 of each
 state field's scale (the flow is the same flow) instead of round-off."""
 
+SUPERSEDED: dict[str, str] = {
+    case: "issue #8: the shift follows the particle concentration counted with the lattice volume "
+          "(sph_core.shifting; tests/test_walls.py checks the initial lattice is its fixed point)"
+    for case in ("poiseuille_thermal", "taylor_green", "taylor_green_summation_shift")
+}
+"""Cases with shifting, whose results a later physics fix changes by more than round-off: the
+restructuring of issue #7 was shown bit-identical on them (strict arithmetic) before that fix
+landed, and they are no longer compared with the 0d29cc7 fields."""
+
 STATE_GROUPS = {"position": ("x", "y"), "velocity": ("u", "v"), "density": ("rho",), "mass": ("m",),
                 "temperature": ("T",)}
 ROUND_OFF = 1e-12
@@ -59,6 +68,8 @@ def _scaled_difference(old: dict, new: dict, names, floor: float = 0.0) -> float
 
 @pytest.mark.parametrize("case", sorted(generate.CASES))
 def test_state_matches_the_baseline_to_round_off(case):
+    if case in SUPERSEDED:
+        pytest.skip(SUPERSEDED[case])
     old = dict(np.load(HERE / "baselines" / f"{case}.npz"))
     new = generate.fields_of(case)
     assert set(new) == set(old), "the set of fields changed"
@@ -82,7 +93,7 @@ def test_strict_arithmetic_is_bit_identical_to_the_baseline():
         "    old = np.load(%r + '/' + c + '.npz'); new = g.fields_of(c)\n"
         "    bad += [c + ':' + k for k in old.files if not np.array_equal(old[k], new[k])]\n"
         "print('DIFFER', bad)\n"
-    ) % (str(HERE / "baselines"), tuple(CHANGED_BY), str(HERE / "baselines" / "strict"))
+    ) % (str(HERE / "baselines"), tuple(CHANGED_BY) + tuple(SUPERSEDED), str(HERE / "baselines" / "strict"))
     env = {**os.environ, "SPHV_FASTMATH": "0", "NUMBA_NUM_THREADS": "1"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, out.stderr[-2000:]

@@ -119,3 +119,15 @@ def test_wall_pressure_follows_the_hydrostatic_profile():
     bottom = (side == "bottom") & (w.x > 0.1) & (w.x < 0.9) & reached
     exact_b = P.rho0 * P.c0 ** 2 * np.expm1(g * (1.0 - w.y[bottom]) / P.c0 ** 2)
     assert np.max(np.abs(w.p[bottom] - exact_b)) / scale < 2e-3
+
+
+def test_the_initial_lattice_with_its_wall_layers_is_a_fixed_point_of_the_shift():
+    """The shift follows the particle concentration, each neighbour (fluid or dummy) counted with the
+    lattice volume: on the initial lattice the concentration gradient vanishes next to the walls too.
+    Weighting the dummies with their own volume dx^2 (the fluid's is 0.99 dx^2) gave V0 sum grad W
+    = -0.41 on the first row of the slot at 80 across, and pushed it off the wall from the start."""
+    sim = Simulation(scene("cavity_boussinesq", "resolution=24"))
+    gc = np.hypot(sim.fluid.gc[:, 0], sim.fluid.gc[:, 1])
+    # an isolated row beside a wall reads |V0 sum grad W| ~ 1/h; round-off is 1e-16 of that
+    h = sim.params.h
+    assert gc.max() <= 1e-10 / h, f"largest |grad C| {gc.max():.2e} on the initial lattice"
