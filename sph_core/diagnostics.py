@@ -77,23 +77,20 @@ PROFILE_POINTS = 101
 """Samples of a centreline profile, 0..1 of the wall-to-wall coordinate (the FiPy result's points)."""
 
 
-def cavity(sim) -> dict:
-    """The raw data of a differentially heated cavity's metrics (converted by ``verification.metrics``).
+def cavity_probes(sim) -> dict[str, np.ndarray]:
+    """The time-varying data of a differentially heated cavity's metrics, as float arrays.
 
-    Wall heat per side; the hot wall's heat per particle row (local Nusselt
-    number); the particles' volume fraction V / dx^2 at rest (1 / (sigma dx^2),
-    sigma the lattice's kernel sum: the volumes of summation density tile that
-    fraction of the domain, and every discrete flux carries it); u(y) on x = Lx/2, v(x) and T(x) on y = Ly/2 at PROFILE_POINTS
-    points; and the heat flux through the mid-plane between the hot and the
-    cold wall, integrated along it: sum over the line of (u_n theta - kappa
-    dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold direction, the
-    derivative a central difference over one spacing.
+    ``wall_heat_SIDE`` per wall side; ``hot_rows_heat``, the hot wall's heat per
+    particle row (the local Nusselt number); u(y) on x = Lx/2, v(x) and T(x) on
+    y = Ly/2 at PROFILE_POINTS points (``u_profile``, ``v_profile``,
+    ``T_profile``); and ``midplane_heat``, the heat flux through the mid-plane
+    between the hot and the cold wall, integrated along it: sum over the line of
+    (u_n theta - kappa dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold
+    direction, the derivative a central difference over one spacing.
     """
     f, P = sim.fluid, sim.params
     lx, ly = sim.layout.size
-    dom = sim.scene["domain"]
-    fixed = {s: dom[s]["temperature"] for s in SIDES if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "fixed"}
-    hot, cold = max(fixed, key=fixed.get), min(fixed, key=fixed.get)
+    hot, _ = _hot_and_cold(sim.scene)
     s = np.linspace(0.0, 1.0, PROFILE_POINTS)
     u_line = sample(sim, np.full_like(s, 0.5 * lx), s * ly, ["u"])["u"]
     mid = sample(sim, s * lx, np.full_like(s, 0.5 * ly), ["v", "T"])
@@ -120,14 +117,61 @@ def cavity(sim) -> dict:
     at = sample(sim, *pts, [normal, "T"])
     grad = (sample(sim, *plus, ["T"])["T"] - sample(sim, *minus, ["T"])["T"]) / (2.0 * P.dx)
     flux = sign * (at[normal] * at["T"] - P.kappa * grad)
+    out = {f"wall_heat_{k}": np.array([q]) for k, q in heat.items()}
+    out.update({"hot_rows_heat": q_rows.astype(float), "u_profile": u_line, "v_profile": mid["v"],
+                "T_profile": mid["T"], "midplane_heat": np.array([_trapezoid(flux, t * length)])})
+    return out
+
+
+def _hot_and_cold(scene):
+    dom = scene["domain"]
+    fixed = {s: dom[s]["temperature"] for s in SIDES if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "fixed"}
+    return max(fixed, key=fixed.get), min(fixed, key=fixed.get)
+
+
+def record_probes(sim, window: float) -> None:
+    """Append :func:`cavity_probes` at the present time to ``sim.samples`` and drop the samples
+    older than ``window`` time units (the averaging window of ``run.average_window``)."""
+    probes = cavity_probes(sim)
+    store = sim.samples
+    store.setdefault("t", []).append(np.array([sim.t]))
+    for k, v in probes.items():
+        store.setdefault(k, []).append(v)
+    keep = [i for i, t in enumerate(store["t"]) if t[0] >= sim.t - window * (1 + 1e-9)]
+    for k in store:
+        store[k] = [store[k][i] for i in keep]
+
+
+def cavity(sim, averaged: bool = False) -> dict:
+    """The raw data of a differentially heated cavity's metrics (converted by ``verification.metrics``).
+
+    The probes of :func:`cavity_probes`, at the present state or, with
+    ``averaged``, their mean over the samples kept by :func:`record_probes`
+    (a steady state's fields are the time mean; the particles' velocities carry
+    noise of the acoustic and shifting motions about it, and an extremum read
+    from one state is biased by it); and the particles' volume fraction
+    V / dx^2 at rest (1 / (sigma dx^2), sigma the lattice's kernel sum: the
+    volumes of summation density tile that fraction of the domain, and every
+    discrete flux carries it).
+    """
+    P = sim.params
+    hot, cold = _hot_and_cold(sim.scene)
+    dom = sim.scene["domain"]
+    if averaged and sim.samples.get("t"):
+        probes = {k: np.mean(np.stack(v), axis=0) for k, v in sim.samples.items() if k != "t"}
+        times = [float(t[0]) for t in sim.samples["t"]]
+        average = {"samples": len(times), "from_t": times[0], "to_t": times[-1]}
+    else:
+        probes, average = cavity_probes(sim), {"samples": 0, "from_t": sim.t, "to_t": sim.t}
+    heat = {k[len("wall_heat_"):]: float(v[0]) for k, v in probes.items() if k.startswith("wall_heat_")}
     return {
-        "hot": hot, "cold": cold, "dtheta": fixed[hot] - fixed[cold], "k": P.k, "kappa": P.kappa,
-        "wall_heat": heat,
-        "hot_rows_heat": q_rows.tolist(), "dx": P.dx,
-        "profile_points": s.tolist(), "u_profile": u_line.tolist(),
-        "v_profile": mid["v"].tolist(), "T_profile": mid["T"].tolist(),
-        "midplane_heat": float(_trapezoid(flux, t * length)), "size": [lx, ly],
-        "volume_fraction": sim.lattice_volume / (P.dx * P.dx),
+        "hot": hot, "cold": cold, "dtheta": dom[hot]["temperature"] - dom[cold]["temperature"],
+        "k": P.k, "kappa": P.kappa, "wall_heat": heat,
+        "hot_rows_heat": probes["hot_rows_heat"].tolist(), "dx": P.dx,
+        "profile_points": np.linspace(0.0, 1.0, PROFILE_POINTS).tolist(), "u_profile": probes["u_profile"].tolist(),
+        "v_profile": probes["v_profile"].tolist(), "T_profile": probes["T_profile"].tolist(),
+        "midplane_heat": float(probes["midplane_heat"][0]), "size": list(sim.layout.size),
+        "volume_fraction": sim.lattice_volume / (P.dx * P.dx), "average": average,
     }
 
 

@@ -176,7 +176,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
         "history": sim.history,
     }
     if scene["case"] == "cavity" and not tripped:
-        result["cavity"] = diagnostics.cavity(sim)
+        result["cavity"] = diagnostics.cavity(sim, averaged=runc["average_window"] > 0)
     return RunOutcome(result=result, fields=fields, sim=sim, signal=stop.signum)
 
 
@@ -204,6 +204,8 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
                 return tripped, snapshots
         if sim.t >= next_diag * (1 - 1e-12):
             sim.record_history()
+            if runc["average_window"] > 0 and sim.scene["case"] == "cavity":
+                diagnostics.record_probes(sim, runc["average_window"])
             next_diag = _next_event(runc["diagnostics_every"], sim.t)
             if runc["steady_tolerance"] > 0:
                 residual = monitors.steady(sim.history, runc)

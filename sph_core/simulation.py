@@ -69,6 +69,7 @@ class Simulation:
         self.t = 0.0
         self.step_count = 0
         self.history: dict[str, list[float]] = {}
+        self.samples: dict[str, list] = {}   # time-averaging samples of the case's probes (runner)
         lay = build_layout(scene, P.h)
         self.layout = lay
         self.cfg = cfg = Config.of(scene, lay.wall_x.size > 0)
@@ -331,11 +332,12 @@ class Simulation:
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         """Every array the next step reads: the fluid's (in id order) and, as ``walls.NAME``, the
         dummies' (in their fixed cell order), so a restored run continues bit for bit; and the
-        diagnostics' history as ``history.NAME``."""
+        diagnostics' history as ``history.NAME`` and the averaging samples as ``samples.NAME``."""
         out = self.in_original_order()
         if self.walls is not None:
             out.update({f"walls.{k}": v for k, v in self.walls.arrays().items()})
         out.update({f"history.{k}": np.array(v) for k, v in self.history.items()})
+        out.update({f"samples.{k}": np.array(v) for k, v in self.samples.items()})
         return out
 
     def restore(self, arrays: dict[str, np.ndarray], t: float, steps: int) -> None:
@@ -344,6 +346,8 @@ class Simulation:
             owner, _, field = name.rpartition(".")
             if owner == "history":
                 self.history[field] = [float(v) for v in arr]
+            elif owner == "samples":
+                self.samples[field] = list(np.array(arr))
             else:
                 setattr(self.walls if owner == "walls" else self.fluid, field, np.array(arr))
         self.t, self.step_count = t, steps

@@ -220,6 +220,10 @@ def resolve_scene(raw: dict) -> dict:
         else:
             scene[name] = _resolve_table(name + ".", spec, raw.get(name, {}))
     _check_effects(scene)
+    run = scene["run"]
+    if run["average_window"] > 0 and run["diagnostics_every"] <= 0:
+        raise SceneError("run.average_window", "averaging samples every run.diagnostics_every: set that > 0, "
+                         "or run.average_window = 0")
     return scene
 
 

@@ -121,6 +121,9 @@ RUN_SECTION = {
                               "sampled total below this over run.steady_window (0: run to t_end)", minimum=0.0),
     "steady_window": Field("float", 5.0, "window of the steady-state criterion, in time units",
                            minimum=0.0, exclusive_minimum=True),
+    "average_window": Field("float", 0.0, "cavity metrics from the time average of the probed profiles and "
+                            "wall heats over the last this many time units, sampled every run.diagnostics_every "
+                            "(0: from the final state alone)", minimum=0.0),
     "max_density_error": Field("float", 0.01, "monitor: largest |rho/rho0 - 1| allowed", minimum=0.0,
                                exclusive_minimum=True),
     "max_mach": Field("float", 0.3, "monitor: largest rms Mach number allowed", minimum=0.0, exclusive_minimum=True),

@@ -37,6 +37,7 @@ CASES = [
     # unknown keys
     ("unknown-top", lambda d: ["run", COND, "--set", "bogus=1"], "bogus"),
     ("unknown-in-section", lambda d: ["run", COND, "--set", "numerics.foo=1"], "numerics.foo"),
+    ("average-without-samples", lambda d: ["run", BOUS, "--set", "run.diagnostics_every=0"], "run.average_window"),
     ("unknown-reference", lambda d: ["reference", BOUS, "--set", "fluid.Rb=1"], "fluid.Rb"),
     ("unknown-bench", lambda d: ["bench", "--set", "numerics.foo=1"], "numerics.foo"),
     # wrong types

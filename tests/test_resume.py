@@ -50,3 +50,21 @@ def test_restored_run_continues_bit_for_bit(case):
     a, b = whole.in_original_order(), resumed.in_original_order()
     for name in a:
         assert np.array_equal(a[name], b[name]), name
+
+
+def test_averaged_cavity_metrics_survive_a_resume(tmp_path):
+    """The averaging samples of run.average_window travel in the checkpoint: a simulation restored
+    from a run's last checkpoint reports the run's time-averaged cavity data exactly."""
+    from sph_core import diagnostics, run
+    from sph_core.output import read_checkpoint
+
+    sc = scene("cavity_boussinesq", "resolution=12", "run.diagnostics_every=0.25", "run.average_window=1.0",
+               "run.checkpoint_every=0.5", "run.t_end=2.0")
+    done = run(sc, out_dir=tmp_path, threads=1).result["cavity"]
+    assert done["average"]["samples"] == 5
+    fields, meta = read_checkpoint(tmp_path)
+    restored = Simulation(sc)
+    restored.restore(fields, meta["t"], meta["steps"])
+    again = diagnostics.cavity(restored, averaged=True)
+    for key in ("average", "u_profile", "v_profile", "T_profile", "hot_rows_heat", "wall_heat", "midplane_heat"):
+        assert again[key] == done[key], key

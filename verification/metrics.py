@@ -139,6 +139,7 @@ def _cavity(scene, f, result):
         "profile_points": pts.tolist(), "u_profile": u.tolist(), "v_profile": v.tolist(),
         "T_profile": c["T_profile"], "nu_local_hot": rows.tolist(),
         "steady_residual": _steady_residual(hist, scene["run"]),
+        "average_samples": (c.get("average") or {}).get("samples", 0),
         "time_to_steady": result["t_end"] if result.get("stopped_by") == "steady_state" else None,
     }
 
