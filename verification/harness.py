@@ -14,10 +14,13 @@ For each case and level the scene is loaded with the case's overrides and
    comes back, so a suite killed part-way recomputes only what had not finished.
 
 A case whose solver refuses its scene (``Solver.refuses``) is not run: its
-runs are ``pending`` with the solver's reason.
+runs are ``pending`` with the solver's reason. Runs of different cases with
+the same key (the same resolved scene, level and digest: a regime study's
+Boussinesq solution is also the FiPy case at that grid) are computed once.
 """
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass, field
 
@@ -101,25 +104,37 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
                         run.note = "stale record: computed with another code digest (--force recomputes)"
                     continue
         todo.append(run)
+    # two cases may hold the same run (a regime study's Boussinesq solution is also a case of its own):
+    # each key is computed once and its record given to every run that has it
+    same: dict[str, list[Run]] = {}
+    for run in todo:
+        same.setdefault(run.key, []).append(run)
+    unique = [group[0] for group in same.values()]
     log(f"{len(runs)} runs: {sum(r.source == 'store' for r in runs)} from the store, "
         f"{sum(r.source == 'record' for r in runs)} from committed records, "
-        f"{sum(r.source == 'pending' for r in runs)} not available, {len(todo)} to compute ({executor.describe()})")
+        f"{sum(r.source == 'pending' for r in runs)} not available, {len(unique)} to compute"
+        + (f" ({len(todo) - len(unique)} shared by two cases)" if len(todo) > len(unique) else "")
+        + f" ({executor.describe()})")
     t0 = time.perf_counter()
-    tasks = [(r.solver, r.scene) for r in todo]
+    tasks = [(r.solver, r.scene) for r in unique]
     for n, (i, result) in enumerate(executor.run(tasks, use_cache=not force), 1):
-        run = todo[i]
+        first = unique[i]
         if isinstance(result, BaseException):
-            run.source, run.note = "error", f"{type(result).__name__}: {result}"
-            log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: ERROR {run.note}")
+            for run in same[first.key]:
+                run.source, run.note = "error", f"{type(result).__name__}: {result}"
+            log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: ERROR {first.note}")
             continue
-        result["harness"] = {"digest": run.digest, "key": run.key, "case": run.case_id, "level": run.level,
-                             "harness_code_version": code_version()}
-        run.record, run.source = result, "computed"
-        if run.ok:
-            store.put(run.key, result)
-            if _records_for(suite, records, run):
-                records.put(run.case_id, run.level, run.key, result)
-        log(f"  [{n}/{len(todo)}] {run.case_id}@{run.level}: {result.get('status')}, "
+        for j, run in enumerate(same[first.key]):
+            rec = result if j == 0 else copy.deepcopy(result)
+            rec["harness"] = {"digest": run.digest, "key": run.key, "case": run.case_id, "level": run.level,
+                              "harness_code_version": code_version()}
+            run.record, run.source = rec, "computed"
+            if run.ok:
+                if j == 0:
+                    store.put(run.key, rec)
+                if _records_for(suite, records, run):
+                    records.put(run.case_id, run.level, run.key, rec)
+        log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: {result.get('status')}, "
             f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"
             f"  [{time.perf_counter() - t0:.0f} s]")
     return runs
