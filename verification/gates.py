@@ -21,6 +21,9 @@ capability that does not exist yet is not an accuracy regression; failing
 would keep every ``make verify`` red until another issue lands, and dropping
 the case would hide that it is still owed. ``sphv verify --strict`` counts
 pending gates as failed, for the day every solver is expected to run its cases.
+
+The gates of a suite's studies (``[[regime]]``, ``[[real_gas]]``) are judged by
+``verification.study_gates`` and listed after the cases' gates.
 """
 from __future__ import annotations
 
@@ -145,5 +148,7 @@ def evaluate_gate(gate, case, runs) -> dict:
     return out
 
 
-def evaluate(suite, runs) -> list[dict]:
-    return [evaluate_gate(g, c, runs) for c in suite.cases for g in c.gates]
+def evaluate(suite, runs, found: dict | None = None) -> list[dict]:
+    """Every gate: the cases' and then the studies' (``verification.study_gates``; ``found``: their results)."""
+    from . import study_gates
+    return [evaluate_gate(g, c, runs) for c in suite.cases for g in c.gates] + study_gates.evaluate(suite, runs, found)

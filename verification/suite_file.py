@@ -28,6 +28,9 @@ is the worked example)::
       max = 0.01                    # bounds on the value itself (min = ... likewise)
       reason = "why this tolerance" # required
 
+    [[regime]]                      # a Boussinesq-or-not map: expands into FiPy cases (verification.suite_studies)
+    [[real_gas]]                    # CoolProp checks of a scene (verification.suite_studies)
+
 Every gate must state ``reason``; a reference must name its source (a table
 row carries the source column of ``references/published/*.csv``). Bad input
 raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
@@ -40,6 +43,8 @@ from pathlib import Path
 
 from sphv_common.errors import SceneError
 from sphv_common.shipped import resolve_scene_path
+
+from . import suite_studies
 
 SUITE_DIR = Path(__file__).resolve().parent / "suites"
 GATE_KINDS = ("value", "order", "richardson", "gci")
@@ -69,6 +74,7 @@ class Case:
     overrides: list = field(default_factory=list)
     title: str = ""
     gates: list = field(default_factory=list)
+    study: str | None = None   # the [[regime]] study this case was generated for (verification.suite_studies)
 
 
 @dataclass
@@ -80,6 +86,8 @@ class Suite:
     records: Path | None = None
     stale: str = "report"
     record_solvers: list | None = None
+    regimes: list = field(default_factory=list)    # verification.suite_studies.RegimeStudy
+    real_gas: list = field(default_factory=list)   # verification.suite_studies.RealGasStudy
 
     def case(self, case_id: str) -> Case:
         return next(c for c in self.cases if c.id == case_id)
@@ -179,6 +187,17 @@ def load_suite(name_or_path: str) -> Suite:
                     title=rc.get("title", ""))
         case.gates = [_gate(g, case, j, f"{where}.gate[{j}]") for j, g in enumerate(rc.get("gate", []))]
         cases.append(case)
+    regimes = []
+    for i, rr in enumerate(raw.get("regime", [])):
+        study, generated = suite_studies.regime(rr, i, path)
+        for case in generated:
+            if case.id in seen:
+                raise SceneError(f"regime {study.id!r}.id", f"its case {case.id!r} is listed twice")
+            seen.add(case.id)
+        regimes.append(study)
+        cases.extend(generated)
+    real_gas = [suite_studies.real_gas(rg, i, path) for i, rg in enumerate(raw.get("real_gas", []))]
+    suite_studies.check_links(regimes, real_gas, seen)
     if not cases:
         raise SceneError(str(path), "the suite lists no [[case]]")
     for case in cases:
@@ -192,4 +211,4 @@ def load_suite(name_or_path: str) -> Suite:
         raise SceneError("stale", f"expected 'report' or 'recompute', got {stale!r}")
     return Suite(name=raw.get("name", path.stem), description=raw.get("description", ""), path=path,
                  cases=cases, records=(path.parent / records).resolve() if records else None, stale=stale,
-                 record_solvers=raw.get("record_solvers"))
+                 record_solvers=raw.get("record_solvers"), regimes=regimes, real_gas=real_gas)

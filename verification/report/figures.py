@@ -10,6 +10,9 @@ is left out rather than drawn empty:
   with de Vahl Davis (1983) and the grid-converged values;
 * ``profiles`` -- FiPy centreline u(y) at x = 1/2 and v(x) at y = 1/2 on
   each grid, with de Vahl Davis' maxima;
+* ``regime_map`` -- for each regime study (``verification.regime_map``): |d_q| against Ga = 2 epsilon,
+  log-log, per metric and property law, with the 1, 2, 5 % levels and the thresholds marked; and Nu and
+  p_th/p0 against Ga for FiPy Boussinesq and FiPy low Mach (constant properties, Sutherland);
 * ``cost_accuracy`` -- error against wall time for every study, SPH and FiPy
   on the same axes;
 * ``residuals`` -- the FiPy monitors (scaled residuals against sweep) of the
@@ -78,7 +81,7 @@ def convergence_fv(suite, runs, summary):
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = 0
     for case in suite.cases:
-        if case.solver != "fv":
+        if case.solver != "fv" or case.study:
             continue
         st = case_study(runs, case.id, "nu_hot")
         rs = _ok_runs(runs, case.id)
@@ -105,7 +108,7 @@ def convergence_fv(suite, runs, summary):
 def nu_vs_ra(suite, runs, summary):
     pts = []
     for case in suite.cases:
-        if case.solver != "fv":
+        if case.solver != "fv" or case.study:
             continue
         rs = _ok_runs(runs, case.id)
         if not rs or "buoyancy_boussinesq" not in rs[-1].record["scene"]["effects"]:
@@ -135,7 +138,7 @@ def nu_vs_ra(suite, runs, summary):
 
 
 def profiles(suite, runs, summary):
-    cases = [c for c in suite.cases if c.solver == "fv" and _ok_runs(runs, c.id)
+    cases = [c for c in suite.cases if c.solver == "fv" and not c.study and _ok_runs(runs, c.id)
              and "u_profile" in _ok_runs(runs, c.id)[-1].record["metrics"]
              and "buoyancy_boussinesq" in _ok_runs(runs, c.id)[-1].record["scene"]["effects"]]
     if not cases:
@@ -166,6 +169,67 @@ def profiles(suite, runs, summary):
     return {"id": "profiles", "title": "FiPy centreline profiles",
             "caption": "u(x = 1/2, y) and v(x, y = 1/2) on each grid; stars: de Vahl Davis' maxima and their positions.",
             "png": _png(fig)}
+
+
+MARKERS = {"nu_hot": "o", "u_max": "s", "v_max": "^", "p_th_ratio": "D"}
+STYLES = {"constant": "-", "sutherland": "--", "coolprop": ":"}
+
+
+def _regime_figure(res):
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.4))
+    ga = [2 * e for e in res["epsilons"]]
+    colours = {}
+    for law in res["properties"]:
+        for m in res["metrics"]:
+            d = [abs(x) if x else None for x in res["deviation"][law][m]]
+            pts = [(g, v) for g, v in zip(ga, d) if v]
+            if not pts:
+                continue
+            line, = ax.loglog(*zip(*pts), STYLES.get(law, "-"), marker=MARKERS.get(m, "o"), ms=4,
+                              color=colours.get(m), label=f"{m}, {law}")
+            colours[m] = line.get_color()
+            t = res["thresholds"][law][m][f"{res['levels'][0]:g}"]
+            if t["kind"] == "interpolated":
+                ax.plot([t["Ga"]], [res["levels"][0]], "k|", ms=14)
+    for lv in res["levels"]:
+        ax.axhline(lv, color="grey", lw=0.7, ls=":")
+        ax.text(ga[0], lv * 1.08, f"{100 * lv:g} %", fontsize=7, color="grey")
+    ax.set_xlabel("Ga = 2 epsilon = (T_h - T_c)/T0")
+    ax.set_ylabel("|q_low Mach / q_Boussinesq - 1|")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6, ncol=2)
+    nu_b = res["boussinesq"].get("nu_hot")
+    bx.axhline(nu_b, color="k", lw=1, label="Nu, FiPy Boussinesq")
+    bx2 = bx.twinx()
+    for law in res["properties"]:
+        rows = [p for p in res["points"] if p["properties"] == law]
+        bx.plot([p["Ga"] for p in rows], [p["values"].get("nu_hot") for p in rows], STYLES.get(law, "-"),
+                marker="o", ms=4, color="tab:red", label=f"Nu, low Mach {law}")
+        bx2.plot([p["Ga"] for p in rows], [p["values"].get("p_th_ratio") for p in rows], STYLES.get(law, "-"),
+                 marker="D", ms=4, color="tab:blue", label=f"p_th/p0, low Mach {law}")
+    bx.set_xlabel("Ga = 2 epsilon")
+    bx.set_ylabel("mean Nu on the hot wall", color="tab:red")
+    bx2.set_ylabel("p_th / p0", color="tab:blue")
+    bx.grid(alpha=0.3)
+    h1, l1 = bx.get_legend_handles_labels()
+    h2, l2 = bx2.get_legend_handles_labels()
+    bx.legend(h1 + h2, l1 + l2, fontsize=6, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
+def regime_map(suite, runs, summary):
+    res = [r for r in summary.get("regimes", []) if not r["missing"]]
+    if not res:
+        return None
+    r = res[0]
+    cap = (f"Left: relative deviation of the FiPy low-Mach solution from the FiPy Boussinesq one at Ra {r['Ra']:g}, "
+           f"Pr {r['Pr']:g}, both on the same {r['grid']} grid (solid: constant properties, dashed: Sutherland); "
+           f"dotted lines at " + ", ".join(f"{100 * lv:g} %" for lv in r["levels"])
+           + f"; ticks: the interpolated {100 * r['levels'][0]:g} % thresholds (power law between the bracketing "
+           f"points, verification.regime_map). Right: Nu and p_th/p0 against Ga.")
+    return {"id": "regime_map", "title": f"Boussinesq or not: {r['id']} ({r['title']})", "caption": cap,
+            "png": _png(_regime_figure(r))}
 
 
 def cost_accuracy(suite, runs, summary):
@@ -237,7 +301,7 @@ def gate_margins(suite, runs, summary):
             "png": _png(fig)}
 
 
-FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, cost_accuracy, residuals, gate_margins)
+FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, regime_map, cost_accuracy, residuals, gate_margins)
 
 
 def all_figures(suite, runs, summary) -> list[dict]:

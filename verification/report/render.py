@@ -7,6 +7,7 @@ import jinja2
 
 from sphv_common.atomic import write_atomic
 
+from ..thresholds import threshold_text
 from .summary import fmt
 
 TEMPLATES = Path(__file__).resolve().parent / "templates"
@@ -18,6 +19,7 @@ def _env() -> jinja2.Environment:
     env.filters["num"] = fmt
     env.filters["pct"] = lambda v: "-" if v is None else f"{100 * v:.3g} %"
     env.filters["secs"] = lambda v: "not reached" if v is None else f"{v:.1f} s"
+    env.filters["thr"] = threshold_text
     return env
 
 

@@ -1,5 +1,6 @@
 """``summary.json``: every gate (name, value, reference and its source, tolerance and its reason,
-pass/fail/pending, the runs it came from), every run, every convergence study, the cost table."""
+pass/fail/pending, the runs it came from), every run, every convergence study, the cost table, the
+regime maps (``verification.regime_map``) and the real-gas checks (``verification.coolprop_checks``)."""
 from __future__ import annotations
 
 import datetime as _dt
@@ -55,9 +56,15 @@ def case_errors(case, runs, gates) -> tuple[str, list[tuple[int, float, float]]]
     return (what, out) if out else None
 
 
-def build(suite, runs, gates, elapsed_s: float) -> dict:
+def build(suite, runs, gates, elapsed_s: float, found: dict | None = None) -> dict:
+    """The summary; ``found``: the studies' results (``verification.study_gates.results``), computed if not given."""
+    from ..study_gates import results
+
+    found = found or results(suite, runs)
     studies = []
     for case in suite.cases:
+        if case.study:                 # a regime study's solutions: reported by the study, not as h-studies
+            continue
         for m in case.metrics:
             st = case_study(runs, case.id, m)
             if st:
@@ -90,6 +97,7 @@ def build(suite, runs, gates, elapsed_s: float) -> dict:
         "elapsed_s": elapsed_s, "counts": counts, "passed": counts["fail"] == 0,
         "gates": gates, "runs": run_rows, "studies": studies, "cost": cost,
         "stale_runs": [f"{r.case_id}@{r.level}" for r in runs if r.stale],
+        "regimes": list(found["regimes"].values()), "real_gas": list(found["real_gas"].values()),
     }
 
 

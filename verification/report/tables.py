@@ -1,4 +1,4 @@
-"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv."""
+"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv, regimes.csv, regime_points.csv, real_gas.csv."""
 from __future__ import annotations
 
 import csv
@@ -34,3 +34,18 @@ def write_all(out: Path, s: dict) -> None:
     _write(out / "cost.csv", ["case", "solver", "error_of", "level", "error", "wall_time_s"],
            [[c["case"], c["solver"], c["error_of"], lv["level"], lv["error"], lv["wall_time_s"]]
             for c in s["cost"] for lv in c["levels"]])
+    _write(out / "regimes.csv", ["study", "properties", "metric", "level", "epsilon", "Ga", "kind", "bracket"],
+           [[r["id"], law, m, lv, t["epsilon"], t["Ga"], t["kind"], " ".join(str(b) for b in t["bracket"])]
+            for r in s["regimes"] for law, by in r["thresholds"].items() for m, lvs in by.items()
+            for lv, t in lvs.items()])
+    metrics = sorted({m for r in s["regimes"] for m in r["metrics"]})
+    _write(out / "regime_points.csv", ["study", "grid", "properties", "epsilon", "Ga", "scene_hash"]
+           + [f"{m}" for m in metrics] + [f"deviation_{m}" for m in metrics],
+           [[r["id"], r["grid"], p["properties"], p["epsilon"], p["Ga"], p["scene_hash"]]
+            + [p["values"].get(m) for m in metrics] + [p["deviation"].get(m) for m in metrics]
+            for r in s["regimes"] for p in r["points"]])
+    _write(out / "real_gas.csv", ["study", "scene", "T_cold", "T_hot", "p0", "law", "check", "value", "bound", "within",
+                                  "bound_source"],
+           [[g["id"], g["scene"], g["state"]["T_cold"], g["state"]["T_hot"], g["state"]["p0"], g["state"]["law"],
+             c["name"], c["value"], c["bound"], c["within"], c["bound_source"]]
+            for g in s["real_gas"] if not g.get("error") for c in g["checks"]])

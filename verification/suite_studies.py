@@ -1,0 +1,345 @@
+"""The study tables of a suite file: ``[[regime]]`` (Boussinesq or not) and ``[[real_gas]]`` (CoolProp checks).
+
+A **regime study** compares the FiPy low-Mach solution of a cavity with the
+FiPy Boussinesq solution at the same Ra, Pr and grid, for a list of epsilon =
+(T_h - T_c)/(T_h + T_c) (Gay-Lussac number Ga = 2 epsilon) and property laws
+(``verification.regime_map`` computes the deviations and thresholds). It
+expands into ordinary FiPy cases -- one per property law and epsilon, the
+Boussinesq solution, and the Boussinesq solution at Ra (1 -+ ra_step) --, so
+its runs go through the run store, the committed records and the executor
+like every other case, and a run it shares with another case (same resolved
+scene and grid) is computed once (``verification.harness``)::
+
+    [[regime]]
+    id = "regime.ra1e4"
+    title = "..."
+    boussinesq = "cavity_boussinesq"      # scene of the Boussinesq solution
+    low_mach = "cavity_nonboussinesq"     # scene of the low-Mach solutions
+    set = ["fluid.Ra=1e4"]                # overrides of both
+    grid = 40                             # FV cells per side of the map
+    epsilons = [0.005, 0.01, ...]         # increasing, each in (0, 1)
+    properties = ["constant", "sutherland"]
+    metrics = ["nu_hot", "u_max", "v_max", "p_th_ratio"]
+    levels = [0.01, 0.02, 0.05]           # the relative deviations whose threshold epsilon is measured
+    ra_step = 0.05                        # Boussinesq runs at Ra (1 -+ ra_step): d ln q / d ln Ra
+    record = "../records/regimes/ra1e4.json"   # the committed thresholds (python -m verification.thresholds --write)
+
+      [[regime.check]]                    # the deviation again on a second grid, at a few epsilons
+      grid = 24
+      epsilons = [0.1, 0.4]
+      properties = ["constant"]           # optional; default: the study's laws
+
+      [[regime.gate]]
+      name = "boussinesq_limit"           # optional
+      check = "limit"                     # limit | monotonic | order | grid | record (verification.regime_gates)
+      epsilon = 0.005                     # limit: the epsilon; order: between = [e1, e2]
+      metrics = ["nu_hot"]                # optional; default: the study's metrics
+      properties = ["constant"]           # optional; default: the study's laws ("grid" also takes
+                                          # "property_effect": Sutherland against constant properties)
+      max = 0.002                         # bounds on the value (min = ... likewise)
+      reason = "why this bound"           # required
+
+A **real-gas study** runs the CoolProp checks of ``verification.coolprop_checks``
+on one scene, with the bounds measured by a regime study of the same suite::
+
+    [[real_gas]]
+    id = "real_gas.lequere"
+    scene = "cavity_lequere"
+    set = []
+    bounds = "regime.ra1e4"               # the regime study whose measured sensitivities set the bounds
+    level = 0.01                          # one of that study's levels
+
+      [[real_gas.gate]]
+      check = "ideal_gas_Z"               # a check name of verification.coolprop_checks.CHECKS
+      expect = "within"                   # within | exceeds (the bound)
+      reason = "..."
+
+Bad input raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from sphv_common.errors import SceneError
+from sphv_common.shipped import resolve_scene_path
+
+REGIME_CHECKS = ("limit", "monotonic", "order", "grid", "record")
+REAL_GAS_EXPECT = ("within", "exceeds")
+LAWS = ("constant", "sutherland", "coolprop")
+
+
+@dataclass
+class Point:
+    """One solution of a regime study: a case id of the suite and what it is."""
+    case_id: str
+    kind: str                   # "boussinesq" | "low_mach" | "ra_minus" | "ra_plus"
+    properties: str | None      # low_mach only
+    epsilon: float | None       # low_mach only
+    grids: list
+
+
+@dataclass
+class StudyGate:
+    name: str
+    check: str
+    reason: str
+    metrics: list
+    properties: list
+    epsilon: float | None = None
+    between: tuple | None = None
+    min: float | None = None
+    max: float | None = None
+
+
+@dataclass
+class RegimeStudy:
+    id: str
+    title: str
+    boussinesq: Path
+    low_mach: Path
+    overrides: list
+    grid: int
+    epsilons: list
+    properties: list
+    metrics: list
+    levels: list
+    ra_step: float | None
+    record: Path | None
+    checks: list = field(default_factory=list)      # [(grid, [epsilons], [laws])]
+    points: list = field(default_factory=list)
+    gates: list = field(default_factory=list)
+
+    def point(self, kind: str, properties: str | None = None, epsilon: float | None = None) -> Point | None:
+        return next((p for p in self.points if p.kind == kind and p.properties == properties
+                     and p.epsilon == epsilon), None)
+
+
+@dataclass
+class RealGasGate:
+    name: str
+    check: str
+    expect: str
+    reason: str
+
+
+@dataclass
+class RealGasStudy:
+    id: str
+    title: str
+    scene: Path
+    overrides: list
+    bounds: str
+    level: float
+    gates: list = field(default_factory=list)
+
+
+def _need(table: dict, key: str, where: str, kind=None):
+    if key not in table:
+        raise SceneError(f"{where}.{key}", "missing")
+    val = table[key]
+    if kind is not None and not isinstance(val, kind):
+        raise SceneError(f"{where}.{key}", f"expected {kind.__name__}, got {val!r}")
+    return val
+
+
+def _number(val) -> bool:
+    return isinstance(val, (int, float)) and not isinstance(val, bool)
+
+
+def _unknown(raw: dict, known: set, where: str) -> None:
+    for key in raw:
+        if key not in known:
+            raise SceneError(f"{where}.{key}", "unknown key; accepted: " + ", ".join(sorted(known)))
+
+
+def _scene(name: str, where: str, suite_path: Path) -> Path:
+    path = resolve_scene_path(name)
+    if not path.exists():
+        path = (suite_path.parent / name).resolve()
+    if not path.exists():
+        raise SceneError(where, f"no such scene {name!r}")
+    return path
+
+
+def _epsilons(val, where: str) -> list:
+    if not isinstance(val, list) or not val or any(not _number(e) or not 0.0 < e < 1.0 for e in val) \
+            or sorted(val) != val or len(set(val)) != len(val):
+        raise SceneError(where, f"expected increasing distinct numbers in (0, 1), got {val!r}")
+    return [float(e) for e in val]
+
+
+def _subset(raw: dict, key: str, allowed: list, where: str) -> list:
+    val = raw.get(key, list(allowed))
+    if not isinstance(val, list) or not val or any(v not in allowed for v in val):
+        raise SceneError(f"{where}.{key}", f"expected a list drawn from {allowed}, got {val!r}")
+    return list(val)
+
+
+def _bounds(raw: dict, where: str) -> tuple:
+    lo, hi = raw.get("min"), raw.get("max")
+    if lo is None and hi is None:
+        raise SceneError(where, "a gate needs 'min' or 'max'")
+    for key, val in (("min", lo), ("max", hi)):
+        if val is not None and not _number(val):
+            raise SceneError(f"{where}.{key}", f"expected a number, got {val!r}")
+    return (None if lo is None else float(lo)), (None if hi is None else float(hi))
+
+
+def _reason(raw: dict, where: str) -> str:
+    reason = _need(raw, "reason", where, str)
+    if not reason.strip():
+        raise SceneError(f"{where}.reason", "a gate states the reason for its bound")
+    return reason.strip()
+
+
+def _regime_gate(raw: dict, study: RegimeStudy, where: str) -> StudyGate:
+    _unknown(raw, {"name", "check", "reason", "metrics", "properties", "epsilon", "between", "min", "max"}, where)
+    check = _need(raw, "check", where, str)
+    if check not in REGIME_CHECKS:
+        raise SceneError(f"{where}.check", f"expected one of {', '.join(REGIME_CHECKS)}, got {check!r}")
+    reason = _reason(raw, where)
+    lo, hi = _bounds(raw, where)
+    laws = study.properties + (["property_effect"] if check == "grid" else [])   # regime_map.PROPERTY_EFFECT
+    gate = StudyGate(name=f"{study.id}/{raw.get('name', check)}", check=check, reason=reason,
+                     metrics=_subset(raw, "metrics", study.metrics, where),
+                     properties=_subset(raw, "properties", laws, where) if "properties" in raw else study.properties,
+                     min=lo, max=hi)
+    if check == "limit":
+        eps = _need(raw, "epsilon", where)
+        if eps not in study.epsilons:
+            raise SceneError(f"{where}.epsilon", f"expected one of the study's epsilons {study.epsilons}, got {eps!r}")
+        gate.epsilon = float(eps)
+    if check == "order":
+        pair = _need(raw, "between", where, list)
+        if len(pair) != 2 or any(e not in study.epsilons for e in pair) or pair[0] >= pair[1]:
+            raise SceneError(f"{where}.between", f"expected two increasing epsilons of the study, got {pair!r}")
+        gate.between = (float(pair[0]), float(pair[1]))
+    if check == "grid" and not study.checks:
+        raise SceneError(f"{where}.check", "a 'grid' gate needs a [[regime.check]] grid")
+    if check == "record" and study.record is None:
+        raise SceneError(f"{where}.check", "a 'record' gate needs the study's 'record' file")
+    return gate
+
+
+def _ra_text(ra: float) -> str:
+    return f"{ra:.6g}"
+
+
+def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
+    """The study of one ``[[regime]]`` table and the cases it expands into."""
+    from .suite_file import Case
+
+    where = f"regime[{index}]"
+    known = {"id", "title", "boussinesq", "low_mach", "set", "grid", "epsilons", "properties", "metrics", "levels",
+             "ra_step", "record", "check", "gate"}
+    _unknown(raw, known, where)
+    sid = _need(raw, "id", where, str)
+    where = f"regime {sid!r}"
+    grid = _need(raw, "grid", where, int)
+    if isinstance(grid, bool) or grid < 4:
+        raise SceneError(f"{where}.grid", f"expected an integer >= 4, got {grid!r}")
+    levels = _need(raw, "levels", where, list)
+    if not levels or any(not _number(v) or not 0.0 < v < 1.0 for v in levels) or sorted(levels) != levels:
+        raise SceneError(f"{where}.levels", f"expected increasing numbers in (0, 1), got {levels!r}")
+    ra_step = raw.get("ra_step")
+    if ra_step is not None and (not _number(ra_step) or not 0.0 < ra_step < 0.5):
+        raise SceneError(f"{where}.ra_step", f"expected a number in (0, 0.5), got {ra_step!r}")
+    overrides = raw.get("set", [])
+    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
+        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
+    metrics = _need(raw, "metrics", where, list)
+    if not metrics or any(not isinstance(m, str) for m in metrics):
+        raise SceneError(f"{where}.metrics", f"expected a list of metric names, got {metrics!r}")
+    record = raw.get("record")
+    study = RegimeStudy(
+        id=sid, title=raw.get("title", ""),
+        boussinesq=_scene(_need(raw, "boussinesq", where, str), f"{where}.boussinesq", suite_path),
+        low_mach=_scene(_need(raw, "low_mach", where, str), f"{where}.low_mach", suite_path),
+        overrides=list(overrides), grid=grid, epsilons=_epsilons(_need(raw, "epsilons", where), f"{where}.epsilons"),
+        properties=_subset(raw, "properties", list(LAWS), where), metrics=list(metrics),
+        levels=[float(v) for v in levels], ra_step=None if ra_step is None else float(ra_step),
+        record=(suite_path.parent / record).resolve() if isinstance(record, str) else None)
+    if record is not None and not isinstance(record, str):
+        raise SceneError(f"{where}.record", f"expected a path, got {record!r}")
+    for j, rc in enumerate(raw.get("check", [])):
+        w = f"{where}.check[{j}]"
+        _unknown(rc, {"grid", "epsilons", "properties"}, w)
+        g = _need(rc, "grid", w, int)
+        if isinstance(g, bool) or g < 4 or g == grid:
+            raise SceneError(f"{w}.grid", f"expected an integer >= 4 other than the map's grid {grid}, got {g!r}")
+        eps = _epsilons(_need(rc, "epsilons", w), f"{w}.epsilons")
+        if any(e not in study.epsilons for e in eps):
+            raise SceneError(f"{w}.epsilons", f"expected epsilons of the study {study.epsilons}, got {eps!r}")
+        study.checks.append((g, eps, _subset(rc, "properties", study.properties, w)))
+    study.gates = [_regime_gate(g, study, f"{where}.gate[{j}]") for j, g in enumerate(raw.get("gate", []))]
+
+    def grids_at(law, eps):
+        extra = [g for g, es, laws in study.checks if (law is None or law in laws) and (eps is None or eps in es)]
+        return sorted({grid, *extra})
+
+    cases = []
+
+    def add(kind, scene, sets, law=None, eps=None, grids=None, suffix=""):
+        cid = f"{sid}.{suffix}"
+        cases.append(Case(id=cid, scene=scene, solver="fv", levels=grids, metrics=list(metrics),
+                          overrides=list(overrides) + sets, title=f"{study.title}: {suffix}", study=sid))
+        study.points.append(Point(cid, kind, law, eps, grids))
+
+    add("boussinesq", study.boussinesq, [], grids=sorted({grid, *(g for g, _, _ in study.checks)}),
+        suffix="boussinesq")
+    for law in study.properties:
+        for eps in study.epsilons:
+            add("low_mach", study.low_mach, [f"fluid.epsilon={eps!r}", f"fluid.properties='{law}'"], law, eps,
+                grids_at(law, eps), suffix=f"{law}.eps{eps:g}")
+    if study.ra_step is not None:
+        from sphv_common.scene import load_scene
+        ra = load_scene(study.boussinesq, study.overrides)["fluid"]["Ra"]
+        for kind, factor in (("ra_minus", 1.0 - study.ra_step), ("ra_plus", 1.0 + study.ra_step)):
+            add(kind, study.boussinesq, [f"fluid.Ra={ra * factor!r}"], grids=[grid],
+                suffix=f"boussinesq.ra{_ra_text(ra * factor)}")
+    return study, cases
+
+
+def real_gas(raw: dict, index: int, suite_path: Path) -> RealGasStudy:
+    """The study of one ``[[real_gas]]`` table (no runs: CoolProp is called when the report is built)."""
+    from .coolprop_checks import CHECKS
+
+    where = f"real_gas[{index}]"
+    _unknown(raw, {"id", "title", "scene", "set", "bounds", "level", "gate"}, where)
+    sid = _need(raw, "id", where, str)
+    where = f"real_gas {sid!r}"
+    level = _need(raw, "level", where)
+    if not _number(level):
+        raise SceneError(f"{where}.level", f"expected a number, got {level!r}")
+    study = RealGasStudy(id=sid, title=raw.get("title", ""),
+                         scene=_scene(_need(raw, "scene", where, str), f"{where}.scene", suite_path),
+                         overrides=list(raw.get("set", [])), bounds=_need(raw, "bounds", where, str),
+                         level=float(level))
+    for j, rg in enumerate(raw.get("gate", [])):
+        w = f"{where}.gate[{j}]"
+        _unknown(rg, {"name", "check", "expect", "reason"}, w)
+        check = _need(rg, "check", w, str)
+        if check not in CHECKS:
+            raise SceneError(f"{w}.check", f"expected one of {', '.join(CHECKS)}, got {check!r}")
+        expect = _need(rg, "expect", w, str)
+        if expect not in REAL_GAS_EXPECT:
+            raise SceneError(f"{w}.expect", f"expected one of {', '.join(REAL_GAS_EXPECT)}, got {expect!r}")
+        study.gates.append(RealGasGate(f"{sid}/{rg.get('name', check)}", check, expect, _reason(rg, w)))
+    return study
+
+
+def check_links(regimes: list, real_gases: list, case_ids: set) -> None:
+    """Study ids unique and apart from the case ids; every real-gas study's bounds name a regime study."""
+    seen = set()
+    for s in [*regimes, *real_gases]:
+        if s.id in seen or s.id in case_ids:
+            raise SceneError(f"{s.id}.id", "listed twice")
+        seen.add(s.id)
+    by_id = {r.id: r for r in regimes}
+    for s in real_gases:
+        if s.bounds not in by_id:
+            raise SceneError(f"real_gas {s.id!r}.bounds", f"no regime study {s.bounds!r} in this suite")
+        if s.level not in by_id[s.bounds].levels:
+            raise SceneError(f"real_gas {s.id!r}.level",
+                             f"expected one of the levels {by_id[s.bounds].levels} of {s.bounds!r}, got {s.level!r}")
