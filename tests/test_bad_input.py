@@ -32,6 +32,16 @@ def _scene_file(tmp_path, source: str, old: str, new: str) -> str:
     return str(path)
 
 
+def _edited_thresholds(tmp_path) -> str:
+    """A copy of the committed regime thresholds with one threshold changed and the checksum left as it was."""
+    from verification.thresholds import available
+    text = available()[0].read_text()
+    path = tmp_path / "edited.json"
+    path.write_text(text.replace('"epsilon": 0.04', '"epsilon": 0.05', 1))
+    assert path.read_text() != text
+    return str(path)
+
+
 # (case id, argv builder taking tmp_path, the key the message must start with)
 CASES = [
     # unknown keys
@@ -108,6 +118,18 @@ CASES = [
     ("run-too-large", lambda d: ["run", COND, "--set", "resolution=1000000000"], "resolution"),
     ("reference-too-large", lambda d: ["reference", BOUS, "--grid", "1000000"], "reference.grid"),
     ("bench-too-large", lambda d: ["bench", "--sizes", "1000,1000000000000000000"], "--sizes"),
+    # sphv advise: an epsilon CoolProp's air cannot take, a level the regime map has no threshold for,
+    # a thresholds file missing or edited by hand
+    ("advise-epsilon-negative", lambda d: ["advise", BOUS, "--set", "fluid.epsilon=-0.1"], "fluid.epsilon"),
+    ("advise-epsilon-too-cold", lambda d: ["advise", BOUS, "--set", "fluid.epsilon=0.95"], "fluid.epsilon"),
+    ("advise-tolerance-unmeasured", lambda d: ["advise", BOUS, "--set", "fluid.epsilon=0.1", "--tolerance", "0.03"],
+     "--tolerance"),
+    ("advise-tolerance-type", lambda d: ["advise", BOUS, "--tolerance", "abc"], "--tolerance"),
+    ("advise-unknown-key", lambda d: ["advise", BOUS, "--set", "fluid.dT=10"], "fluid.dT"),
+    ("advise-thresholds-missing", lambda d: ["advise", BOUS, "--set", "fluid.epsilon=0.1", "--thresholds",
+                                             str(d / "none.json")], "none.json"),
+    ("advise-thresholds-edited", lambda d: ["advise", BOUS, "--set", "fluid.epsilon=0.1", "--thresholds",
+                                            _edited_thresholds(d)], "edited.json"),
     # files
     ("no-scene-file", lambda d: ["run", str(d / "nope.toml")], str("nope.toml")),
     ("not-toml", lambda d: ["reference", _scene_file(d, BOUS, "[fluid]", "[fluid")], "edited.toml"),

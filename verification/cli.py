@@ -1,4 +1,4 @@
-"""The ``sphv`` command: run a scene, run the reference, benchmark, verify.
+"""The ``sphv`` command: run a scene, run the reference, benchmark, verify, advise.
 
 Bad input (a scene key, a --set value, an unknown effect, an argument, an
 output folder that cannot be written, a run too large, a damaged checkpoint)
@@ -202,6 +202,32 @@ def _cmd_explain(args) -> int:
     return 0
 
 
+def _add_advise(sub):
+    p = sub.add_parser("advise", help="which effects and property law a buoyant scene needs, from the regime map "
+                                      "and the CoolProp checks")
+    p.add_argument("scene", help="scene name or file")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scene value by dotted path, e.g. --set fluid.epsilon=0.3 (repeatable)")
+    p.add_argument("--tolerance", type=_fraction, default=0.01,
+                   help="the departure the advice tolerates: 0.01 (default), 0.02 or 0.05 (the measured levels)")
+    p.add_argument("--thresholds", default=None, metavar="FILE",
+                   help="a regime thresholds file (default: the committed one nearest the scene's Ra)")
+    p.add_argument("--json", action="store_true", help="print the advice as JSON")
+    p.set_defaults(func=lambda a: __import__("verification.advise", fromlist=["main"]).main(a))
+
+
+def _fraction(text: str) -> float:
+    """argparse type: a number in (0, 1)."""
+    import math
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and 0.0 < value < 1.0):
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1), got {text!r}")
+    return value
+
+
 def _add_scenes(sub):
     p = sub.add_parser("scenes", help="list the shipped scenes with their descriptions and effects")
     p.set_defaults(func=lambda a: __import__("verification.scene_list", fromlist=["main"]).main(a))
@@ -217,6 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_converge(sub)
     _add_scenes(sub)
     _add_explain(sub)
+    _add_advise(sub)
     return parser
 
 
