@@ -81,7 +81,9 @@ def compare(stored: dict, computed: dict) -> tuple[float | None, str]:
         d = abs(a - b) / abs(b) if b else abs(a - b)
         if d >= worst:
             worst, what = d, name
-    return worst, f"largest difference at {what}" if what else ""
+    if worst == 0.0:
+        return worst, f"identical ({len(pairs)} thresholds and bounds)"
+    return worst, f"largest difference at {what}"
 
 
 def record_of(suite, study, result: dict, runs) -> dict:
