@@ -93,6 +93,9 @@ def advise(scene: dict, level: float = 0.01, record_path: str | None = None) -> 
     eps = fluid.get("epsilon")
     out["Ra"], out["epsilon"] = fluid["Ra"], eps
     out["Ga"] = None if eps is None else 2 * eps
+    if scene["case"] != "cavity" or scene["domain"]["size"] != [1.0, 1.0]:
+        out["warnings"].append(f"the thresholds were measured in the square cavity; this scene is case "
+                               f"{scene['case']!r} of size {scene['domain']['size']}: they are indicative only")
     ratio = fluid["Ra"] / regime["Ra"]
     if not (1 / RA_FACTOR <= ratio <= RA_FACTOR):
         out["warnings"].append(f"the thresholds were measured at Ra {regime['Ra']:g}; this scene has Ra "

@@ -45,17 +45,16 @@ from __future__ import annotations
 
 import math
 
-from .gates import case_runs
+from .gates import _metric, case_runs
 
 RA_METRICS = ("nu_hot", "u_max", "v_max")
 """Metrics whose Ra sensitivity is measured (p_th/p0 is 1 in every Boussinesq solution)."""
 
 
 def _value(run, metric):
-    if run is None or not run.ok:
-        return None
-    v = run.record.get("metrics", {}).get(metric)
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) else None
+    """The metric of a run that ended "ok", or None (no run, another status, not a finite number)."""
+    v = _metric(run, metric) if run is not None and run.ok else None
+    return v if v is not None and math.isfinite(v) else None
 
 
 def _run_at(runs, case_id, grid):

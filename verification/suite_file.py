@@ -44,8 +44,6 @@ from pathlib import Path
 from sphv_common.errors import SceneError
 from sphv_common.shipped import resolve_scene_path
 
-from . import suite_studies
-
 SUITE_DIR = Path(__file__).resolve().parent / "suites"
 GATE_KINDS = ("value", "order", "richardson", "gci")
 REFERENCE_KINDS = ("exact", "table", "case", "value")
@@ -101,6 +99,16 @@ def suite_path(name_or_path: str) -> Path:
     return p
 
 
+def find_scene(scene: str, suite_path: Path, where: str) -> Path:
+    """A shipped scene by name, else a path relative to the suite file; SceneError naming ``where``."""
+    found = resolve_scene_path(scene)
+    if not found.exists():
+        found = (suite_path.parent / scene).resolve()
+    if not found.exists():
+        raise SceneError(where, f"no such scene {scene!r}")
+    return found
+
+
 def _need(table: dict, key: str, where: str, kind=None):
     if key not in table:
         raise SceneError(f"{where}.{key}", "missing")
@@ -152,6 +160,7 @@ def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
 
 def load_suite(name_or_path: str) -> Suite:
     """Read and check a suite file; raises SceneError naming the bad key."""
+    from . import suite_studies
     from .solvers import SOLVERS
 
     path = suite_path(name_or_path)
@@ -176,12 +185,7 @@ def load_suite(name_or_path: str) -> Suite:
         if not levels or any(isinstance(v, bool) or not isinstance(v, int) or v < 2 for v in levels) \
                 or len(set(levels)) != len(levels):
             raise SceneError(f"{where}.levels", f"expected distinct integers >= 2, got {levels!r}")
-        scene = str(_need(rc, "scene", where, str))
-        scene_path = resolve_scene_path(scene)
-        if not scene_path.exists():
-            scene_path = (path.parent / scene).resolve()
-        if not scene_path.exists():
-            raise SceneError(f"{where}.scene", f"no such scene {scene!r}")
+        scene_path = find_scene(_need(rc, "scene", where, str), path, f"{where}.scene")
         case = Case(id=cid, scene=scene_path, solver=solver, levels=sorted(levels),
                     metrics=list(rc.get("metrics", [])), overrides=list(rc.get("set", [])),
                     title=rc.get("title", ""))

@@ -62,7 +62,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from sphv_common.errors import SceneError
-from sphv_common.shipped import resolve_scene_path
+
+from .suite_file import Case, _need, find_scene
 
 REGIME_CHECKS = ("limit", "monotonic", "order", "grid", "record")
 REAL_GAS_EXPECT = ("within", "exceeds")
@@ -134,15 +135,6 @@ class RealGasStudy:
     gates: list = field(default_factory=list)
 
 
-def _need(table: dict, key: str, where: str, kind=None):
-    if key not in table:
-        raise SceneError(f"{where}.{key}", "missing")
-    val = table[key]
-    if kind is not None and not isinstance(val, kind):
-        raise SceneError(f"{where}.{key}", f"expected {kind.__name__}, got {val!r}")
-    return val
-
-
 def _number(val) -> bool:
     return isinstance(val, (int, float)) and not isinstance(val, bool)
 
@@ -151,15 +143,6 @@ def _unknown(raw: dict, known: set, where: str) -> None:
     for key in raw:
         if key not in known:
             raise SceneError(f"{where}.{key}", "unknown key; accepted: " + ", ".join(sorted(known)))
-
-
-def _scene(name: str, where: str, suite_path: Path) -> Path:
-    path = resolve_scene_path(name)
-    if not path.exists():
-        path = (suite_path.parent / name).resolve()
-    if not path.exists():
-        raise SceneError(where, f"no such scene {name!r}")
-    return path
 
 
 def _epsilons(val, where: str) -> list:
@@ -228,8 +211,6 @@ def _ra_text(ra: float) -> str:
 
 def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
     """The study of one ``[[regime]]`` table and the cases it expands into."""
-    from .suite_file import Case
-
     where = f"regime[{index}]"
     known = {"id", "title", "boussinesq", "low_mach", "set", "grid", "epsilons", "properties", "metrics", "levels",
              "ra_step", "record", "check", "gate"}
@@ -254,8 +235,8 @@ def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
     record = raw.get("record")
     study = RegimeStudy(
         id=sid, title=raw.get("title", ""),
-        boussinesq=_scene(_need(raw, "boussinesq", where, str), f"{where}.boussinesq", suite_path),
-        low_mach=_scene(_need(raw, "low_mach", where, str), f"{where}.low_mach", suite_path),
+        boussinesq=find_scene(_need(raw, "boussinesq", where, str), suite_path, f"{where}.boussinesq"),
+        low_mach=find_scene(_need(raw, "low_mach", where, str), suite_path, f"{where}.low_mach"),
         overrides=list(overrides), grid=grid, epsilons=_epsilons(_need(raw, "epsilons", where), f"{where}.epsilons"),
         properties=_subset(raw, "properties", list(LAWS), where), metrics=list(metrics),
         levels=[float(v) for v in levels], ra_step=None if ra_step is None else float(ra_step),
@@ -313,7 +294,7 @@ def real_gas(raw: dict, index: int, suite_path: Path) -> RealGasStudy:
     if not _number(level):
         raise SceneError(f"{where}.level", f"expected a number, got {level!r}")
     study = RealGasStudy(id=sid, title=raw.get("title", ""),
-                         scene=_scene(_need(raw, "scene", where, str), f"{where}.scene", suite_path),
+                         scene=find_scene(_need(raw, "scene", where, str), suite_path, f"{where}.scene"),
                          overrides=list(raw.get("set", [])), bounds=_need(raw, "bounds", where, str),
                          level=float(level))
     for j, rg in enumerate(raw.get("gate", [])):
