@@ -28,6 +28,9 @@ is the worked example)::
       max = 0.01                    # bounds on the value itself (min = ... likewise)
       reason = "why this tolerance" # required
 
+    [[regime]]                      # a Boussinesq-or-not map: expands into FiPy cases (verification.suite_studies)
+    [[real_gas]]                    # CoolProp checks of a scene (verification.suite_studies)
+
 Every gate must state ``reason``; a reference must name its source (a table
 row carries the source column of ``references/published/*.csv``). Bad input
 raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
@@ -69,6 +72,7 @@ class Case:
     overrides: list = field(default_factory=list)
     title: str = ""
     gates: list = field(default_factory=list)
+    study: str | None = None   # the [[regime]] study this case was generated for (verification.suite_studies)
 
 
 @dataclass
@@ -80,6 +84,8 @@ class Suite:
     records: Path | None = None
     stale: str = "report"
     record_solvers: list | None = None
+    regimes: list = field(default_factory=list)    # verification.suite_studies.RegimeStudy
+    real_gas: list = field(default_factory=list)   # verification.suite_studies.RealGasStudy
 
     def case(self, case_id: str) -> Case:
         return next(c for c in self.cases if c.id == case_id)
@@ -91,6 +97,16 @@ def suite_path(name_or_path: str) -> Path:
     if p.suffix != ".toml" and len(p.parts) == 1 and (SUITE_DIR / f"{p.name}.toml").exists():
         return SUITE_DIR / f"{p.name}.toml"
     return p
+
+
+def find_scene(scene: str, suite_path: Path, where: str) -> Path:
+    """A shipped scene by name, else a path relative to the suite file; SceneError naming ``where``."""
+    found = resolve_scene_path(scene)
+    if not found.exists():
+        found = (suite_path.parent / scene).resolve()
+    if not found.exists():
+        raise SceneError(where, f"no such scene {scene!r}")
+    return found
 
 
 def _need(table: dict, key: str, where: str, kind=None):
@@ -144,6 +160,7 @@ def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
 
 def load_suite(name_or_path: str) -> Suite:
     """Read and check a suite file; raises SceneError naming the bad key."""
+    from . import suite_studies
     from .solvers import SOLVERS
 
     path = suite_path(name_or_path)
@@ -168,17 +185,23 @@ def load_suite(name_or_path: str) -> Suite:
         if not levels or any(isinstance(v, bool) or not isinstance(v, int) or v < 2 for v in levels) \
                 or len(set(levels)) != len(levels):
             raise SceneError(f"{where}.levels", f"expected distinct integers >= 2, got {levels!r}")
-        scene = str(_need(rc, "scene", where, str))
-        scene_path = resolve_scene_path(scene)
-        if not scene_path.exists():
-            scene_path = (path.parent / scene).resolve()
-        if not scene_path.exists():
-            raise SceneError(f"{where}.scene", f"no such scene {scene!r}")
+        scene_path = find_scene(_need(rc, "scene", where, str), path, f"{where}.scene")
         case = Case(id=cid, scene=scene_path, solver=solver, levels=sorted(levels),
                     metrics=list(rc.get("metrics", [])), overrides=list(rc.get("set", [])),
                     title=rc.get("title", ""))
         case.gates = [_gate(g, case, j, f"{where}.gate[{j}]") for j, g in enumerate(rc.get("gate", []))]
         cases.append(case)
+    regimes = []
+    for i, rr in enumerate(raw.get("regime", [])):
+        study, generated = suite_studies.regime(rr, i, path)
+        for case in generated:
+            if case.id in seen:
+                raise SceneError(f"regime {study.id!r}.id", f"its case {case.id!r} is listed twice")
+            seen.add(case.id)
+        regimes.append(study)
+        cases.extend(generated)
+    real_gas = [suite_studies.real_gas(rg, i, path) for i, rg in enumerate(raw.get("real_gas", []))]
+    suite_studies.check_links(regimes, real_gas, seen)
     if not cases:
         raise SceneError(str(path), "the suite lists no [[case]]")
     for case in cases:
@@ -192,4 +215,4 @@ def load_suite(name_or_path: str) -> Suite:
         raise SceneError("stale", f"expected 'report' or 'recompute', got {stale!r}")
     return Suite(name=raw.get("name", path.stem), description=raw.get("description", ""), path=path,
                  cases=cases, records=(path.parent / records).resolve() if records else None, stale=stale,
-                 record_solvers=raw.get("record_solvers"))
+                 record_solvers=raw.get("record_solvers"), regimes=regimes, real_gas=real_gas)
