@@ -31,8 +31,12 @@ def terms(cfg):
     pair = f"qwd = {lam}conduction_pair(d_vol, s_vol[b], d_k, s_k[b], d_T, s_T[b], r2, dwr, hab)\n"
     pair += "".join(f"{'if' if i == 0 else 'elif'} s_heat_side[b] == {i}:\n    q{i} += qwd\n" for i in range(len(SIDES)))
     finish = "".join(f"t_qwall[a, {i}] = q{i}\n" for i in range(len(SIDES)))
+    by_dummy = f"qd += {lam.replace('d_lam_c', 's_lam_c[b]')}conduction_pair(s_vol[b], d_vol, s_k[b], d_k, s_T[b], d_T, r2, dwr, hab)\n"
     return [Term("wall heat flux per side", "wall_heat", "Q_s = sum_a sum_(d in s) lambda_a q_ad",
                  acc={f"q{i}": "0.0" for i in range(len(SIDES))}, pair={"walls": pair}, finish=finish,
+                 imports={"sph_core.effects.conduction": "conduction_pair"}),
+            Term("heat per dummy", "dummy_heat", "q_d = sum_a lambda_a q_ad", acc={"qd": "0.0"},
+                 pair={"fluid": by_dummy}, finish="t_qd[a] = qd\n",
                  imports={"sph_core.effects.conduction": "conduction_pair"})]
 
 
@@ -44,6 +48,13 @@ def wall_heat(sim) -> dict[str, float]:
     sums = sim.fluid.qwall.sum(axis=0)
     present = set(np.unique(sim.walls.heat_side).tolist())
     return {side: float(sums[i]) for i, side in enumerate(SIDES) if i in present}
+
+
+def dummy_heat(sim) -> np.ndarray:
+    """The heat per unit time each dummy passes into the fluid, q_d = sum_a lambda_a q_ad: the
+    wall-fluid pair terms of :func:`wall_heat` gathered on the dummy's side of the pair."""
+    sim._call("dummy_heat")
+    return sim.walls.qd
 
 
 def totals(sim) -> dict[str, float]:
@@ -81,7 +92,7 @@ def cavity_probes(sim) -> dict[str, np.ndarray]:
     """The time-varying data of a differentially heated cavity's metrics, as float arrays.
 
     ``wall_heat_SIDE`` per wall side; ``hot_rows_heat``, the hot wall's heat per
-    particle row (the local Nusselt number); u(y) on x = Lx/2, v(x) and T(x) on
+    row of its dummies (the local Nusselt number); u(y) on x = Lx/2, v(x) and T(x) on
     y = Ly/2 at PROFILE_POINTS points (``u_profile``, ``v_profile``,
     ``T_profile``); and ``midplane_heat``, the heat flux through the mid-plane
     between the hot and the cold wall, integrated along it: sum over the line of
@@ -94,11 +105,16 @@ def cavity_probes(sim) -> dict[str, np.ndarray]:
     s = np.linspace(0.0, 1.0, PROFILE_POINTS)
     u_line = sample(sim, np.full_like(s, 0.5 * lx), s * ly, ["u"])["u"]
     mid = sample(sim, s * lx, np.full_like(s, 0.5 * ly), ["v", "T"])
-    heat = wall_heat(sim)   # fills the per-particle wall heat used for the local Nusselt number
-    side = SIDES.index(hot)
-    along = f.y if hot in ("left", "right") else f.x
-    rows = np.rint(along / P.dx - 0.5).astype(int)
-    q_rows = np.bincount(rows, weights=f.qwall[:, side], minlength=int(round((ly if hot in ("left", "right") else lx) / P.dx)))
+    heat = wall_heat(sim)
+    # the local Nusselt number: the heat of the hot wall's dummies, by the row of the dummy (fixed on
+    # the lattice; a corner's dummies go to the end row), not of the fluid particle they heat, whose
+    # rows hold an uneven count of particles where the flow has disordered them
+    w = sim.walls
+    mine = w.heat_side == SIDES.index(hot)
+    along = (w.y if hot in ("left", "right") else w.x)[mine]
+    n_rows = int(round((ly if hot in ("left", "right") else lx) / P.dx))
+    rows = np.clip(np.floor(along / P.dx).astype(int), 0, n_rows - 1)
+    q_rows = np.bincount(rows, weights=dummy_heat(sim)[mine], minlength=n_rows)
     # mid-plane flux
     n = 2 * PROFILE_POINTS - 1
     t = np.linspace(0.0, 1.0, n)

@@ -32,6 +32,7 @@ PASSES = {
     "walls": ("walls", (("fluid", "dl"),)),
     "rates": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "wall_heat": ("fluid", (("walls", "wl"),)),
+    "dummy_heat": ("walls", (("fluid", "dl"),)),
 }
 
 

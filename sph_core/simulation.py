@@ -166,6 +166,7 @@ class Simulation:
                 if dom[s]["kind"] == "wall" and dom[s]["thermal"] == "none":
                     raise SceneError(f"domain.{s}.thermal", "a scene with conduction needs 'fixed' or 'adiabatic' walls")
             fixed, held, walls.heat_side = thermal_condition(walls.x, walls.y, side, self.scene)
+            walls.qd = np.zeros(nw)
             walls.k = np.full(nw, P.k)   # adiabatic walls too: image dummies (sph_core.effects.walls)
             walls.T = np.where(fixed, held, 0.0)
             if "fixed_temperature_walls" in eff:
@@ -202,7 +203,7 @@ class Simulation:
             w = self.walls
             wall_set = (w.x, w.y, self.wall_start, w.h)
             self.wall_nbrs.build(self.grid, radius, fluid_set, wall_set, False)
-            if "walls" in self.passes:
+            if "walls" in self.passes or "dummy_heat" in self.passes:
                 self.dummy_nbrs.build(self.grid, radius, wall_set, fluid_set, False)
             if self.ghosts:
                 self.mirror_nbrs.build(self.grid, radius, self.mirror_points, fluid_set, False)

@@ -91,3 +91,4 @@ class Walls(_ParticleArrays):
     h: np.ndarray | None = None        # per-particle smoothing length
     rank: np.ndarray | None = None     # index of the dummy's mirror point in the cell-sorted mirror set
     heat_side: np.ndarray | None = None  # the side whose thermal condition the dummy carries (diagnostics)
+    qd: np.ndarray | None = None       # diagnostics: heat the dummy passes into the fluid

@@ -63,3 +63,20 @@ def test_totals_are_the_same_on_one_and_two_threads():
     sc = scene("poiseuille", "run.t_end=0.05")
     one, two = run(sc, threads=1).sim, run(sc, threads=2).sim
     assert diagnostics.totals(one) == diagnostics.totals(two)
+
+
+def test_the_heat_per_dummy_adds_up_to_the_heat_per_side():
+    """The local Nusselt number bins the heat of each dummy: the dummies of a side pass the fluid
+    exactly the heat the per-side sum over the fluid gathers (the same pair terms, summed the other way)."""
+    from sph_core.integrator import kick_drift_kick
+    from sph_core.timestep import stable_dt
+    from sphv_common.schema import SIDES
+
+    sim = Simulation(scene("cavity_boussinesq", "resolution=16", "fluid.Ra=1e4"))
+    for _ in range(200):
+        kick_drift_kick(sim, stable_dt(sim))
+    per_side = diagnostics.wall_heat(sim)
+    qd = diagnostics.dummy_heat(sim)
+    for side, q in per_side.items():
+        mine = sim.walls.heat_side == SIDES.index(side)
+        assert abs(qd[mine].sum() - q) <= 1e-12 * max(abs(v) for v in per_side.values()), side
