@@ -14,8 +14,9 @@ good checkpoint and ends with status ``monitor: ...`` (exit 1 at the command).
 
 Steady state (:func:`steady`): over the last ``run.steady_window`` time units
 the relative change of every monitored total (kinetic energy and the heat of
-each wall side), divided by the window, is below ``run.steady_tolerance``
-(per time unit). One criterion for every scene.
+each fixed-temperature wall side), from the mean of the window's first half
+to that of its second, per time unit, is below ``run.steady_tolerance``. One
+criterion for every scene.
 """
 from __future__ import annotations
 
@@ -58,20 +59,41 @@ def check(sim, runc: dict, dt: float, dt0: float) -> str | None:
     return None
 
 
-def steady(history: dict[str, list[float]], runc: dict) -> float | None:
-    """The steady residual (largest relative change per time unit over the window), or None
-    while the history is shorter than the window."""
+def steady(history: dict[str, list[float]], runc: dict, sides=None) -> float | None:
+    """The steady residual, or None while the history is shorter than the window.
+
+    For each monitored total (kinetic energy, and the heat of each wall side in
+    ``sides``, all sides if None): the change of its mean from the first to the
+    second half of the last ``run.steady_window`` time units, relative to its
+    mean over the window, per time unit (divided by half the window); the
+    residual is the largest. Half-window means, not the end points: the wall
+    heats of a particle method scatter from sample to sample (4.5 % in the
+    Boussinesq cavity at Ra 1e5, 50 per side), and an end-point difference
+    reads that scatter as change. Pass only the fixed-temperature sides: an
+    adiabatic side's heat is noise about zero, and its relative change says
+    nothing.
+    """
     t = np.asarray(history.get("t", []))
     window = runc["steady_window"]
-    if t.size < 2 or t[-1] - t[0] < window:
+    if t.size < 4 or t[-1] - t[0] < window:
         return None
-    j = int(np.searchsorted(t, t[-1] - window, side="right")) - 1
-    span = t[-1] - t[j]
+    t_mid, t_start = t[-1] - 0.5 * window, t[-1] - window * (1 + 1e-9)
+    first = (t >= t_start) & (t < t_mid)
+    second = t >= t_mid
+    if not first.any() or not second.any():
+        return None
     worst = 0.0
     for key, values in history.items():
-        if key != "kinetic_energy" and not key.startswith("heat_"):
+        if key != "kinetic_energy" and not (key.startswith("heat_") and (sides is None or key[5:] in sides)):
             continue   # the heat content of a symmetric cavity is near zero: its relative change says nothing
         v = np.asarray(values)
-        scale = max(abs(v[-1]), abs(v[j]), 1e-300)
-        worst = max(worst, abs(v[-1] - v[j]) / scale / span)
+        scale = max(abs(float(np.mean(v[first | second]))), 1e-300)
+        worst = max(worst, abs(float(np.mean(v[second]) - np.mean(v[first]))) / scale / (0.5 * window))
     return worst
+
+
+def fixed_sides(scene: dict) -> tuple[str, ...]:
+    """The wall sides held at a fixed temperature (whose heats the steady criterion watches)."""
+    from sphv_common.schema import SIDES
+    dom = scene["domain"]
+    return tuple(s for s in SIDES if dom[s]["kind"] == "wall" and dom[s].get("thermal") == "fixed")

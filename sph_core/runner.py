@@ -208,7 +208,7 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
                 diagnostics.record_probes(sim, runc["average_window"])
             next_diag = _next_event(runc["diagnostics_every"], sim.t)
             if runc["steady_tolerance"] > 0:
-                residual = monitors.steady(sim.history, runc)
+                residual = monitors.steady(sim.history, runc, monitors.fixed_sides(sim.scene))
                 if residual is not None and residual < runc["steady_tolerance"]:
                     return f"ok: steady at t = {sim.t:.6g} (residual {residual:.2e} per time unit)", snapshots
         if sim.t >= next_out * (1 - 1e-12):

@@ -138,7 +138,7 @@ def _cavity(scene, f, result):
         "u_max": u_max, "y_u_max": y_u, "v_max": v_max, "x_v_max": x_v,
         "profile_points": pts.tolist(), "u_profile": u.tolist(), "v_profile": v.tolist(),
         "T_profile": c["T_profile"], "nu_local_hot": rows.tolist(),
-        "steady_residual": _steady_residual(hist, scene["run"]),
+        "steady_residual": _steady_residual(hist, scene["run"], scene),
         "average_samples": (c.get("average") or {}).get("samples", 0),
         "time_to_steady": result["t_end"] if result.get("stopped_by") == "steady_state" else None,
     }
@@ -154,9 +154,9 @@ def _slot(scene, f, result):
             "u_rms_over_vmax": float(np.sqrt(np.mean(f["u"] ** 2)) / peak)}
 
 
-def _steady_residual(history, runc):
-    from sph_core.monitors import steady
-    return steady(history, runc) if history else None
+def _steady_residual(history, runc, scene=None):
+    from sph_core.monitors import fixed_sides, steady
+    return steady(history, runc, fixed_sides(scene) if scene else None) if history else None
 
 
 _CASES = {"conduction": _conduction, "taylor_green": _taylor_green,
