@@ -20,11 +20,24 @@ V0 sum grad W was -0.41 on the first row and -0.03 on the second, now zero to
 round-off); in the Boussinesq cavity at Ra 1e4, 40 per side, the energy
 imbalance |nu_hot - nu_cold| / nu_hot fell from 3.2 % to 0.40 %.
 With U = fluid.U_ref or, with ``numerics.shifting_speed = "peak"``, the flow's
-present peak speed max|u| (the U_max of Sun et al.), capped at |dr_a| <= 0.1 h, and every transported field
-phi (u, v, T) corrected to the new position to first order,
-phi_a += dr_a . grad phi_a, grad phi_a = sum_b V_b (phi_b - phi_a) grad_a W_ab;
+present peak speed max|u| (the U_max of Sun et al.), capped at |dr_a| <= 0.1 h, and the
+velocity corrected to the new position to first order,
+u_a += dr_a . grad u_a, grad u_a = sum_b V_b (u_b - u_a) grad_a W_ab (v alike);
 with continuity density rho is such a field too (Sun et al. 2017, sec. 2.3),
 while summation density is recomputed from the new positions.
+
+The temperature is not corrected: a shifted particle keeps its T, so the
+shift moves heat with the particle and sum_a m_a c_p T_a changes only through
+the walls (:mod:`.effects.conduction`). The first-order correction
+T_a += dr_a . grad T_a does not conserve it, and in a heated cavity it acts
+as a heat pump (the shifts run up the temperature gradient on average in the
+hot half and down it in the cold half), and at Ra 1e5, 100 per side, the correction added heat at 0.17 (in
+units of the conductive flux k dT) to the hot half and took 0.15 from the
+cold half, so the walls passed 4.3 while the flow carried 4.5 (the mid-plane
+flux). Without it (Ra 1e5, 50 per side, t = 30): nu_hot 4.484 instead of
+4.203 (4.522, de Vahl Davis), the energy imbalance |nu_hot - nu_cold| /
+nu_hot 9e-5 instead of 1.9 %, nu_mid 4.536; Ra 1e4, 40 per side: nu_hot
+2.238 (2.245), imbalance 2e-4.
 R and n are Monaghan's (2000) tensile-correction constants that Sun et al. use;
 the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out.
 """
@@ -47,9 +60,9 @@ def shift_weight(w_ab, inv_w_dx):
 
 
 @njit(parallel=True, cache=True)
-def _shift(step, x, y, u, v, T, rho, gc, gu, gv, gT, grho):
+def _shift(step, x, y, u, v, rho, gc, gu, gv, grho):
     """Move particles by dr = -scale * gc (``step = (scale, h)``; |dr| capped at CAP h) and correct
-    u, v (and T, and a continuity rho) to first order, in one loop."""
+    u, v (and a continuity rho) to first order, in one loop."""
     scale, h = step
     cap = CAP * h
     for a in prange(x.size):
@@ -63,17 +76,15 @@ def _shift(step, x, y, u, v, T, rho, gc, gu, gv, gT, grho):
         y[a] += dy
         u[a] += dx * gu[a, 0] + dy * gu[a, 1]
         v[a] += dx * gv[a, 0] + dy * gv[a, 1]
-        if T is not None:
-            T[a] += dx * gT[a, 0] + dy * gT[a, 1]
         if rho is not None:
             rho[a] += dx * grho[a, 0] + dy * grho[a, 1]
 
 
 def apply_shift(scale: float, h: float, f) -> None:
-    """Shift the particles of the fluid view ``f`` and carry u, v, T (if present) and, with
-    continuity density (``f.grho`` present), rho with them."""
-    _shift((scale, h), f.x, f.y, f.u, f.v, f.T, f.rho if f.grho is not None else None,
-           f.gc, f.gu, f.gv, f.gT, f.grho)
+    """Shift the particles of the fluid view ``f`` and carry u, v and, with continuity density
+    (``f.grho`` present), rho with them; T stays with its particle (module docstring)."""
+    _shift((scale, h), f.x, f.y, f.u, f.v, f.rho if f.grho is not None else None,
+           f.gc, f.gu, f.gv, f.grho)
 
 
 def terms(cfg):
@@ -96,14 +107,10 @@ g11 += dv * gsy
 """
     acc = ["c0x", "c0y", "g00", "g01", "g10", "g11"]
     finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
-    if cfg.thermal:
-        pair += "dtt = s_T[b] - d_T\ng20 += dtt * gsx\ng21 += dtt * gsy\n"
-        acc += ["g20", "g21"]
-        finish += "t_gT[a, 0] = g20\nt_gT[a, 1] = g21\n"
     if not cfg.summation:
         pair += "drr = s_rho[b] - d_rho\ng30 += drr * gsx\ng31 += drr * gsy\n"
         acc += ["g30", "g31"]
         finish += "t_grho[a, 0] = g30\nt_grho[a, 1] = g31\n"
-    return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, T, rho",
+    return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, rho",
                  acc={k: "0.0" for k in acc}, pair={"fluid": pair, "walls": pair}, finish=finish,
                  imports={"sph_core.shifting": "shift_weight"}, wab=True)]

@@ -134,8 +134,6 @@ class Simulation:
             f.T = initial_temperature(self.scene, n)
             f.k = np.full(n, P.k)
             f.dT = np.zeros(n)
-            if f.gc is not None:
-                f.gT = np.zeros((n, 2))
             if lay.wall_x.size:
                 f.qwall = np.zeros((n, len(SIDES)))
         if num["laplacian"] == "renormalised":

@@ -35,7 +35,7 @@ class _ParticleArrays:
 class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
 
-    DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "gT", "grho")
+    DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "grho")
     SCRATCH = ("qwall",)
 
     x: np.ndarray
@@ -60,7 +60,6 @@ class Fluid(_ParticleArrays):
     gc: np.ndarray | None = None     # shifting: concentration gradient (n, 2)
     gu: np.ndarray | None = None     # shifting: grad u, grad v, grad T (n, 2)
     gv: np.ndarray | None = None
-    gT: np.ndarray | None = None
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
     qwall: np.ndarray | None = None  # diagnostics: heat from each wall side (n, 4)

@@ -26,7 +26,7 @@ def _cavity(*overrides):
     return run_case("cavity_boussinesq", "resolution=20", "fluid.Ra=1e3", "run.t_end=15", *overrides, threads=1)
 
 
-@pytest.mark.xfail(strict=True, reason="measured max|u| = 2.0e-3 U_b with the scenes' peak-speed Fickian shifting "
+@pytest.mark.xfail(strict=True, reason="measured max|u| = 3.3e-3 U_b with the scenes' peak-speed Fickian shifting "
                                        "(2.7e-4 without it): the shift feeds on the noise it moves; goal not met yet")
 def test_stably_stratified_cavity_stays_at_rest():
     """T rising with height between a cold bottom and a hot top, adiabatic sides: buoyancy is balanced
@@ -80,7 +80,7 @@ def test_a_monitor_trips_on_purpose_and_keeps_the_last_good_checkpoint(tmp_path)
     assert 0 < meta["t"] <= result["t_end"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured 1.30 % at 40 across (c0 = 10 U_b, peak-speed shifting; "
+@pytest.mark.xfail(strict=True, reason="measured 1.25 % at 40 across (c0 = 10 U_b, peak-speed shifting; "
                                        "3.97 % without shifting): goal not met yet")
 def test_vertical_slot_matches_the_exact_cubic_within_one_percent():
     """Issue #8 must-show 5: v(x) = (x^3/6 - x^2/4 + x/12)/nu within 1 % of its peak at 40 across."""

@@ -40,7 +40,7 @@ def test_shift_carries_continuity_density_and_velocity_to_first_order():
     gc = np.tile([1e-3, -2e-3], (n, 1))
     x0, y0 = x.copy(), y.copy()
     from types import SimpleNamespace
-    view = SimpleNamespace(x=x, y=y, u=u, v=v, T=None, rho=rho, gc=gc, gu=2 * grad, gv=-grad, gT=None, grho=grad)
+    view = SimpleNamespace(x=x, y=y, u=u, v=v, T=None, rho=rho, gc=gc, gu=2 * grad, gv=-grad, grho=grad)
     apply_shift(1.0, 1.0, view)
     assert np.allclose(x - x0, -1e-3) and np.allclose(y - y0, 2e-3)
     np.testing.assert_allclose(rho, lin(x, y), rtol=1e-14)
@@ -90,17 +90,33 @@ def _moment(sim, a):
 
 
 def test_shifting_gradients_of_linear_fields_are_the_moment_matrix_times_the_gradient():
-    """The shifting gradients sum_b V_b (phi_b - phi_a) grad W_ab of linear u, v, T and rho are
+    """The shifting gradients sum_b V_b (phi_b - phi_a) grad W_ab of linear u, v and rho are
     M_a grad phi exactly (M_a the first-moment matrix), on a disordered lattice."""
     sim, inside = _disordered_box("effects=['pressure', 'viscosity', 'conduction']", "fluid.Pr=1.0")
     f = sim.fluid
-    grads = {"u": (0.4, -0.2), "v": (0.1, 0.3), "T": (-0.5, 0.7), "rho": (1e-3, 2e-3)}
+    grads = {"u": (0.4, -0.2), "v": (0.1, 0.3), "rho": (1e-3, 2e-3)}
     for name, (gx, gy) in grads.items():
         getattr(f, name)[:] = 1.0 + gx * f.x + gy * f.y
     f.vol[:] = f.m / f.rho
     sim.rates()
-    out = {"u": f.gu, "v": f.gv, "T": f.gT, "rho": f.grho}
+    out = {"u": f.gu, "v": f.gv, "rho": f.grho}
     for a in np.flatnonzero(inside)[::97]:
         m = _moment(sim, a)
         for name, g in grads.items():
             np.testing.assert_allclose(out[name][a], m @ np.array(g), rtol=0, atol=1e-12 + 1e-10 * np.abs(g).max())
+
+
+def test_the_shift_moves_heat_with_its_particles():
+    """A shift changes positions and velocities but no particle's temperature, so the heat content
+    sum m c_p T is untouched by it (the first-order correction T += dr . grad T pumped heat into the
+    hot half of a heated cavity: sph_core.shifting)."""
+    from sph_core.integrator import kick_drift_kick
+    from sph_core.timestep import stable_dt
+    sim = Simulation(scene("cavity_boussinesq", "resolution=16", "fluid.Ra=1e4"))
+    for _ in range(300):
+        kick_drift_kick(sim, stable_dt(sim))
+    f = sim.fluid
+    T, x, u = f.T.copy(), f.x.copy(), f.u.copy()
+    sim.shift(stable_dt(sim))
+    assert not np.array_equal(f.x, x) and not np.array_equal(f.u, u), "the shift did nothing"
+    assert np.array_equal(f.T, T)
