@@ -99,7 +99,7 @@ def cavity_probes(sim) -> dict[str, np.ndarray]:
     (u_n theta - kappa dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold
     direction, the derivative a central difference over one spacing.
     """
-    f, P = sim.fluid, sim.params
+    P = sim.params
     lx, ly = sim.layout.size
     hot, _ = _hot_and_cold(sim.scene)
     s = np.linspace(0.0, 1.0, PROFILE_POINTS)

@@ -16,7 +16,7 @@ point. Weighting a neighbour with its own volume V_b = m_b / rho_b instead
 reads the fluid-wall seam as a concentration jump: the fluid's lattice volume
 is 1/sum W = 0.99 dx^2 at h = 1.3 dx, the dummies' dx^2, and the first fluid
 row was pushed off the wall from t = 0 on (in the vertical slot at 80 across,
-V0 sum grad W was -0.41 on the first row and -0.03 on the second, now zero to
+sum V_b grad W, so weighted, was -0.41 on the first row and -0.03 on the second, now zero to
 round-off); in the Boussinesq cavity at Ra 1e4, 40 per side, the energy
 imbalance |nu_hot - nu_cold| / nu_hot fell from 3.2 % to 0.40 %.
 With U = fluid.U_ref or, with ``numerics.shifting_speed = "peak"``, the flow's
