@@ -33,6 +33,8 @@ from . import linsolvers
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 NUMERICS_MODULES = ("grid.py", "properties.py", "equations.py", "solver.py", "linsolvers.py", "metrics.py")
+"""The modules whose code decides the numbers; the property laws live in ``sphv_common`` (both solvers use them)."""
+MODULE_DIRS = {"properties.py": REPO_ROOT / "sphv_common"}
 
 
 def cache_dir() -> Path:
@@ -57,7 +59,7 @@ def numerics_hash() -> str:
     here = Path(__file__).resolve().parent
     for name in NUMERICS_MODULES:
         h.update(name.encode())
-        h.update(_code_only((here / name).read_text()).encode())
+        h.update(_code_only((MODULE_DIRS.get(name, here) / name).read_text()).encode())
     return h.hexdigest()[:16]
 
 

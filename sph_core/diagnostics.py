@@ -97,7 +97,9 @@ def cavity_probes(sim) -> dict[str, np.ndarray]:
     ``T_profile``); and ``midplane_heat``, the heat flux through the mid-plane
     between the hot and the cold wall, integrated along it: sum over the line of
     (u_n theta - kappa dtheta/dn) dl, u_n and dtheta/dn along the hot-to-cold
-    direction, the derivative a central difference over one spacing.
+    direction, the derivative a central difference over one spacing. Where the
+    rest density follows temperature the convective part carries the density and
+    the conductive part the conductivity, (rho*/rho0) u_n theta - kappa0 (k/k0) dtheta/dn.
     """
     P = sim.params
     lx, ly = sim.layout.size
@@ -130,9 +132,13 @@ def cavity_probes(sim) -> dict[str, np.ndarray]:
         pts = (t * lx, np.full(n, ym))
         plus, minus = (pts[0], pts[1] + P.dx), (pts[0], pts[1] - P.dx)
         normal = "v"
-    at = sample(sim, *pts, [normal, "T"])
+    variable = sim.fluid.rho_rest is not None
+    at = sample(sim, *pts, [normal, "T"] + (["rho_rest", "k"] if variable else []))
     grad = (sample(sim, *plus, ["T"])["T"] - sample(sim, *minus, ["T"])["T"]) / (2.0 * P.dx)
-    flux = sign * (at[normal] * at["T"] - P.kappa * grad)
+    if variable:
+        flux = sign * (at["rho_rest"] / P.rho0 * at[normal] * at["T"] - P.kappa * at["k"] / P.k * grad)
+    else:
+        flux = sign * (at[normal] * at["T"] - P.kappa * grad)
     out = {f"wall_heat_{k}": np.array([q]) for k, q in heat.items()}
     out.update({"hot_rows_heat": q_rows.astype(float), "u_profile": u_line, "v_profile": mid["v"],
                 "T_profile": mid["T"], "midplane_heat": np.array([_trapezoid(flux, t * length)])})
@@ -188,7 +194,22 @@ def cavity(sim, averaged: bool = False) -> dict:
         "v_profile": probes["v_profile"].tolist(), "T_profile": probes["T_profile"].tolist(),
         "midplane_heat": float(probes["midplane_heat"][0]), "size": list(sim.layout.size),
         "volume_fraction": sim.lattice_volume / (P.dx * P.dx), "average": average,
+        **({"p_th_ratio": sim.p_th_ratio} if sim.rest_state is not None else {}),
     }
+
+
+def variable_density(sim) -> dict:
+    """The checks of a rest density that follows temperature (:mod:`.effects.variable_density`):
+    ``p_th_ratio`` and the mass-weighted mean of T* it must equal, ``max_density_error``
+    max |rho_a / rho*_a - 1|, the neighbour counts (fluid and wall neighbours of each fluid
+    particle: min, mean, max) and ``mass_drift`` |sum m - M0| / M0 (M0 the masses set at t = 0)."""
+    from .effects.variable_density import thermodynamic_pressure
+    f = sim.fluid
+    counts = sim.fluid_nbrs.cnt[:f.n] + (sim.wall_nbrs.cnt[:f.n] if sim.wall_nbrs is not None else 0)
+    return {"p_th_ratio": sim.p_th_ratio, "mean_T_ratio": thermodynamic_pressure(f.m, f.T, sim.params.epsilon),
+            "max_density_error": float(np.max(np.abs(f.rho / f.rho_rest - 1.0))),
+            "neighbours": {"min": int(counts.min()), "mean": float(counts.mean()), "max": int(counts.max())},
+            "mass_drift": abs(float(np.sum(f.m)) - sim.initial_mass) / sim.initial_mass}
 
 
 _trapezoid = getattr(np, "trapezoid", None) or np.trapz   # numpy < 2 names it trapz

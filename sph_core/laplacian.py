@@ -40,6 +40,8 @@ def terms(cfg, stage):
     from .assembly import Term
     from .kernel import KERNEL_SUM
     out = []
+    if cfg.variable_density and stage == "density":
+        return _unequal_volumes(cfg, stage)
     if cfg.renorm_viscosity:
         out.append(Term("Laplacian factor, viscosity", stage, "lambda_a = -2 sigma_a / sum_b r^2 (dW/dr)/r",
                         acc={"mv": "0.0"}, pair={"fluid": "mv += r2 * dwr", "walls": "mv += r2 * dwr"},
@@ -52,3 +54,25 @@ def terms(cfg, stage):
                         finish="t_lam_c[a] = laplacian_factor(s, mc)",
                         imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
     return [replace(KERNEL_SUM, stage=stage)] + out if out else []
+
+
+def _unequal_volumes(cfg, stage):
+    """The factors for unequal neighbour volumes, lambda_a = -2 / sum_b V_b r_ab^2 F_ab (V_b of the
+    last evaluation): the operator 2 sum_b V_b (f_a - f_b) F_ab is then exact for |r|^2 with the
+    volumes it is applied with (effect ``buoyancy_nonboussinesq``, where a hot neighbour's volume is
+    up to 4 times a cold one's); with equal volumes V_b = 1 / sigma_a it is the factor above."""
+    from .assembly import Term
+    out = []
+    if cfg.renorm_viscosity:
+        pair = "mv += s_vol[b] * r2 * dwr"
+        out.append(Term("Laplacian factor, viscosity, unequal volumes", stage,
+                        "lambda_a = -2 / sum_b V_b r^2 (dW/dr)/r", acc={"mv": "0.0"},
+                        pair={"fluid": pair, "walls": pair}, finish="t_lam_v[a] = laplacian_factor(1.0, mv)",
+                        imports={"sph_core.laplacian": "laplacian_factor"}))
+    if cfg.renorm_conduction:
+        pair = "mc += s_vol[b] * r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
+        out.append(Term("Laplacian factor, conduction, unequal volumes", stage,
+                        "lambda_a = -2 / sum_b V_b r^2 F_ab", acc={"mc": "0.0"},
+                        pair={"fluid": pair, "walls": pair}, finish="t_lam_c[a] = laplacian_factor(1.0, mc)",
+                        imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
+    return out

@@ -5,7 +5,8 @@ particle (by id); the runner stops on the first that trips, keeps the last
 good checkpoint and ends with status ``monitor: ...`` (exit 1 at the command).
 
 * ``nan``: every fluid array finite;
-* ``density``: max |rho_a / rho0 - 1| <= ``run.max_density_error`` (the weakly
+* ``density``: max |rho_a / rho0 - 1| <= ``run.max_density_error`` (against each
+  particle's own rest density rho*_a where it follows temperature; the weakly
   compressible model is meant to keep density within about 1 %: Monaghan 1994);
 * ``mach``: the rms Mach number sqrt(2 KE / (M c0^2)) <= ``run.max_mach``
   (kinetic energy bounded by the sound speed the scene chose);
@@ -35,10 +36,11 @@ def check(sim, runc: dict, dt: float, dt0: float) -> str | None:
             bad = np.flatnonzero(~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1))[0]
             return f"monitor: nan: {name} is not finite {_at(sim, bad)}"
     if f.u is not None:
-        err = np.abs(f.rho / P.rho0 - 1.0)
+        rest, name = (P.rho0, "rho0") if f.rho_rest is None else (f.rho_rest, "rho*")
+        err = np.abs(f.rho / rest - 1.0)
         a = int(np.argmax(err))
         if err[a] > runc["max_density_error"]:
-            return (f"monitor: density: |rho/rho0 - 1| = {err[a]:.3g} > {runc['max_density_error']:g} "
+            return (f"monitor: density: |rho/{name} - 1| = {err[a]:.3g} > {runc['max_density_error']:g} "
                     f"(run.max_density_error) {_at(sim, a)}")
         speed2 = f.u * f.u + f.v * f.v
         mach = float(np.sqrt(np.sum(f.m * speed2) / np.sum(f.m))) / P.c0

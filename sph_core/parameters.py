@@ -29,6 +29,7 @@ from sphv_common.errors import SceneError
 IMPLEMENTED_EFFECTS = frozenset({
     "pressure", "viscosity", "conduction", "body_force",
     "no_slip_walls", "fixed_temperature_walls", "adiabatic_walls", "buoyancy_boussinesq",
+    "buoyancy_nonboussinesq", "variable_properties",
 })
 """Effects this SPH core can simulate; the rest of ``sphv_common.schema.EFFECTS`` come later."""
 
@@ -47,6 +48,7 @@ class Parameters:
     g: tuple[float, float]
     delta: float | None
     gravity: tuple[float, float] | None = None   # unit vector of gravity (buoyancy scenes)
+    epsilon: float | None = None                 # (T_h - T_c)/(T_h + T_c) (non-Boussinesq scenes)
 
     @property
     def delta_hc0(self):
@@ -62,10 +64,17 @@ def check_effects(scene: dict) -> None:
                                     f"(implemented: {', '.join(sorted(IMPLEMENTED_EFFECTS))})")
     if "pressure" not in scene["effects"] and "viscosity" in scene["effects"]:
         raise SceneError("effects", "effect 'viscosity' needs effect 'pressure' (a fluid that moves)")
-    if "buoyancy_boussinesq" in scene["effects"]:
-        for need in ("pressure", "viscosity", "conduction"):
-            if need not in scene["effects"]:
-                raise SceneError("effects", f"effect 'buoyancy_boussinesq' needs effect {need!r}")
+    for buoyancy in ("buoyancy_boussinesq", "buoyancy_nonboussinesq"):
+        if buoyancy in scene["effects"]:
+            for need in ("pressure", "viscosity", "conduction"):
+                if need not in scene["effects"]:
+                    raise SceneError("effects", f"effect {buoyancy!r} needs effect {need!r}")
+    if "buoyancy_nonboussinesq" in scene["effects"] and scene["numerics"]["density"] != "summation":
+        raise SceneError("numerics.density", "effect 'buoyancy_nonboussinesq' takes summation density in this "
+                                             "core (each particle's own rest density; accepted: 'summation')")
+    if "variable_properties" in scene["effects"] and "buoyancy_nonboussinesq" not in scene["effects"]:
+        raise SceneError("effects", "effect 'variable_properties' needs effect 'buoyancy_nonboussinesq' (the "
+                                    "property laws follow the absolute temperature T = T0 (1 + 2 epsilon theta))")
 
 
 def derive(scene: dict) -> Parameters:
@@ -75,7 +84,7 @@ def derive(scene: dict) -> Parameters:
     dx = 1.0 / scene["resolution"]
     h = num["h_over_dx"] * dx
     rho0 = fluid["rho0"]
-    if "buoyancy_boussinesq" in eff:
+    if eff & {"buoyancy_boussinesq", "buoyancy_nonboussinesq"}:
         return _buoyant(scene, dx, h)
     g = tuple(scene["body_force"]["g"]) if "body_force" in eff else (0.0, 0.0)
     ly = scene["domain"]["size"][1]
@@ -104,7 +113,12 @@ def derive(scene: dict) -> Parameters:
 
 
 def _buoyant(scene: dict, dx: float, h: float) -> Parameters:
-    """Parameters of a Boussinesq scene in buoyant units (U_b = 1; see the module docstring)."""
+    """Parameters of a buoyancy scene in buoyant units (U_b = 1; see the module docstring).
+
+    Non-Boussinesq (an ideal gas, Ga = beta dT = 2 epsilon with beta = 1/T0): U_b^2 = g Ga L, so
+    |g| = 1 / (2 epsilon) in these units, and nu, kappa, eta, k are their values at T0
+    (Ra and Pr are defined there, as in the FiPy reference and Le Quere et al. 2005).
+    """
     from sphv_common.units import buoyant
     fluid, num = scene["fluid"], scene["numerics"]
     scales = buoyant(fluid["Ra"], fluid["Pr"])
@@ -115,4 +129,5 @@ def _buoyant(scene: dict, dx: float, h: float) -> Parameters:
         dx=dx, h=h, c0=c0, rho0=rho0, p_b=num["background_pressure"] * rho0 * c0 * c0,
         nu=scales.nu, kappa=scales.kappa, eta=rho0 * scales.nu, k=rho0 * scales.kappa, g=(0.0, 0.0),
         delta=num["delta"] if num["density"] == "continuity" else None, gravity=(gx / gmag, gy / gmag),
+        epsilon=fluid["epsilon"] if "buoyancy_nonboussinesq" in scene["effects"] else None,
     )

@@ -53,6 +53,8 @@ class Config:
     per_particle_h: bool
     buoyant: bool = False
     initial: bool = False
+    variable_density: bool = False
+    variable_properties: bool = False
 
     @classmethod
     def of(cls, scene: dict, has_walls: bool) -> "Config":
@@ -61,12 +63,16 @@ class Config:
         renorm = num["laplacian"] == "renormalised"
         return cls(
             moving=moving, thermal="conduction" in eff, viscous="viscosity" in eff, walls=has_walls,
-            body=bool(eff & {"body_force", "buoyancy_boussinesq"}), summation=num["density"] == "summation",
+            body=bool(eff & {"body_force", "buoyancy_boussinesq", "buoyancy_nonboussinesq"}),
+            summation=num["density"] == "summation",
             kgc=moving and num["pressure_gradient"] == "corrected",
             shifting=moving and num["shifting"] == "fickian",
             renorm_viscosity=renorm and "viscosity" in eff, renorm_conduction=renorm and "conduction" in eff,
-            per_particle_h=num.get("smoothing_length", "uniform") == "per_particle",
-            buoyant="buoyancy_boussinesq" in eff,
+            per_particle_h=(num.get("smoothing_length", "uniform") == "per_particle"
+                            or "buoyancy_nonboussinesq" in eff),   # h follows the rest volume
+            buoyant=bool(eff & {"buoyancy_boussinesq", "buoyancy_nonboussinesq"}),
+            variable_density="buoyancy_nonboussinesq" in eff,
+            variable_properties="variable_properties" in eff,
         )
 
 

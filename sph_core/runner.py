@@ -177,6 +177,8 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     }
     if scene["case"] == "cavity" and not tripped:
         result["cavity"] = diagnostics.cavity(sim, averaged=runc["average_window"] > 0)
+    if sim.rest_state is not None:
+        result["variable_density"] = diagnostics.variable_density(sim)
     return RunOutcome(result=result, fields=fields, sim=sim, signal=stop.signum)
 
 

@@ -5,6 +5,10 @@ field of an absent effect stays ``None``), compiles the passes the registry
 (:mod:`.registry`) assembles for them (:mod:`.assembly`), and runs one force
 evaluation as an explicit pipeline of stages (:data:`STAGES`):
 
+0. ``rest state`` (effect ``buoyancy_nonboussinesq`` only): the thermodynamic
+   pressure, each particle's rest density and smoothing length from its
+   temperature, and with ``variable_properties`` its eta and k
+   (:mod:`.effects.variable_density`, :mod:`.effects.properties`);
 1. ``neighbours``: sort the fluid by cell, rebuild the neighbour lists
    (fluid-fluid, fluid-wall, dummy-fluid, mirror-point-fluid);
 2. ``density``: summation density (or, at t = 0 of a continuity scene, the
@@ -33,7 +37,9 @@ from sphv_common.schema import SIDES
 from .assembly import compile_pass
 from .effects import buoyancy
 from .effects.body_force import uniform_body_force
-from .effects.pressure import equation_of_state
+from .effects.pressure import equation_of_state, equation_of_state_rest
+from .effects.properties import Properties
+from .effects.variable_density import RestState
 from .effects.walls import ghost_rules, thermal_condition
 from .geometry import build_layout
 from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
@@ -45,7 +51,7 @@ from .registry import Config, initial_spec, laplacian_spec, pass_specs
 from .shifting import apply_shift
 from .state import Fluid, Walls
 
-STAGES = ("neighbours", "density", "equation of state", "body acceleration", "walls", "rates", "diagnostics")
+STAGES = ("rest state", "neighbours", "density", "equation of state", "body acceleration", "walls", "rates", "diagnostics")
 
 
 def _path(arg: str) -> str:
@@ -108,6 +114,9 @@ class Simulation:
         self._sort_fluid()
         self._check_bindings()
         self._initial_density(scene)
+        self.p_th_ratio = None
+        self.rest_state = RestState(self) if cfg.variable_density else None
+        self.properties = Properties(self) if cfg.variable_properties else None
         self.evaluate()
 
     # -- set-up -----------------------------------------------------------
@@ -130,6 +139,10 @@ class Simulation:
                 f.gc, f.gu, f.gv = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros((n, 2))
                 if not cfg.summation:
                     f.grho = np.zeros((n, 2))
+        if cfg.variable_density:
+            f.rho_rest = np.full(n, P.rho0)
+        if cfg.variable_properties:
+            f.eta = np.full(n, P.eta)
         if cfg.thermal:
             f.T = initial_temperature(self.scene, n)
             f.k = np.full(n, P.k)
@@ -167,6 +180,12 @@ class Simulation:
             walls.qd = np.zeros(nw)
             walls.k = np.full(nw, P.k)   # adiabatic walls too: image dummies (sph_core.effects.walls)
             walls.T = np.where(fixed, held, 0.0)
+            if cfg.variable_density:
+                walls.rho_rest = np.full(nw, P.rho0)
+                walls.T_held = np.where(fixed, held, np.nan)
+                walls.T_mirror = np.zeros(nw)
+            if cfg.variable_properties:
+                walls.eta = np.full(nw, P.eta)
             if "fixed_temperature_walls" in eff:
                 walls.T_wall = walls.T.copy()
         return walls
@@ -246,6 +265,7 @@ class Simulation:
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
         self.lattice_volume = 1.0 / float(np.median(kernel_sum))
+        self.initial_mass = float(np.sum(f.m))
         self.prm.v_lat = self.lattice_volume
 
     # -- one force evaluation ------------------------------------------------
@@ -257,28 +277,49 @@ class Simulation:
         half-step velocities (see :mod:`.integrator`).
         """
         f, P = self.fluid, self.params
+        early_ghosts = self.rest_state is not None and self.walls is not None
+        if self.rest_state is not None:
+            self.p_th_ratio = self.rest_state.update_fluid(self)   # P, rho*, h from T (before the neighbours)
         if self.moving:
             self._sort_fluid(derived=False)
+        if early_ghosts:
+            self.ghost_values()                        # T(x_m) at this step, for the dummies' rest density
+            self.rest_state.update_walls(self, self.p_th_ratio)
+        if self.properties is not None:
+            self.properties.update(self)
+        if self.moving:
             continuity_step = f.drho is not None and dt > 0.0
             if self.summation:
                 self._call("density")
             elif "laplacian_factors" in self.passes and not continuity_step:
                 self._call("laplacian_factors")
-            equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
+            if self.rest_state is not None:
+                equation_of_state_rest(f.rho, f.m, f.rho_rest, (P.c0, P.p_b), f.p, f.vol)
+            else:
+                equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
             if continuity_step:
                 self._call("density_rate")
                 f.rho += dt * f.drho
                 equation_of_state(f.rho, f.m, (P.rho0, P.c0, P.p_b), f.p, f.vol)
-        if self.cfg.buoyant:
+        if self.cfg.variable_density:
+            buoyancy.update_exact(f, P.gravity, P.epsilon, self.p_th_ratio)
+        elif self.cfg.buoyant:
             buoyancy.update(f, P.gravity)
         if self.walls is not None:
-            self.wall_condition()
+            self.wall_condition(ghosts=not early_ghosts)
         self.rates()
 
-    def wall_condition(self) -> None:
-        """Dummy pressure, density and volume, then every ghost value (:mod:`.effects.walls`)."""
+    def wall_condition(self, ghosts: bool = True) -> None:
+        """Dummy pressure, density and volume, then (unless already taken this evaluation) every ghost
+        value (:mod:`.effects.walls`)."""
         if "walls" in self.passes:
             self._call("walls")
+        if ghosts:
+            self.ghost_values()
+
+    def ghost_values(self) -> None:
+        """Each dummy's ghost values from the MLS fit of the fluid at its mirror point (the fit reads
+        positions, velocities and temperatures only, so it may run before the density pass)."""
         if not self.ghosts:
             return
         f, w = self.fluid, self.walls
@@ -289,6 +330,8 @@ class Simulation:
                 (self.grid_params, self.ipx, self.ipy, self.params.h), fit)
         for name, src, offset, sign in self.ghosts:
             getattr(w, name)[:] = offset + sign * fit[self.fit_fields.index(src), w.rank]
+        if w.T_mirror is not None:
+            w.T_mirror[:] = fit[self.fit_fields.index("T"), w.rank]
 
     def rates(self) -> None:
         """The rates pass alone, from the current density, pressure and wall values."""
@@ -324,6 +367,9 @@ class Simulation:
         from . import diagnostics
         sample = {"t": self.t, **diagnostics.totals(self)}
         sample.pop("mass")
+        if self.rest_state is not None:
+            sample["p_th_ratio"] = self.p_th_ratio
+            sample["max_density_error"] = float(np.max(np.abs(self.fluid.rho / self.fluid.rho_rest - 1.0)))
         sample.update({f"heat_{side}": q for side, q in diagnostics.wall_heat(self).items() if q != 0.0})
         for key, value in sample.items():
             self.history.setdefault(key, []).append(float(value))
@@ -355,7 +401,7 @@ class Simulation:
     def explain(self) -> str:
         """The stages of one evaluation and the terms compiled into each pass."""
         lines = [f"scene {self.scene['name']}: effects {', '.join(self.scene['effects'])}",
-                 "stages: " + " -> ".join(STAGES)]
+                 "stages: " + " -> ".join(s for s in STAGES if s != "rest state" or self.rest_state)]
         for name, spec in self.specs.items():
             srcs = ", ".join(f"{kind} ({lists} lists)" for kind, lists in spec.sources)
             lines.append(f"pass {name}: over the {spec.target}, gathering from {srcs}")

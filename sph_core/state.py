@@ -62,6 +62,8 @@ class Fluid(_ParticleArrays):
     gv: np.ndarray | None = None
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
+    rho_rest: np.ndarray | None = None  # rest density rho0 p_th / T (effect "buoyancy_nonboussinesq")
+    eta: np.ndarray | None = None    # dynamic viscosity (effect "variable_properties")
     qwall: np.ndarray | None = None  # diagnostics: heat from each wall side (n, 4)
 
 
@@ -88,6 +90,10 @@ class Walls(_ParticleArrays):
     ud: np.ndarray | None = None       # ghost velocity seen by the divergence (continuity density)
     vd: np.ndarray | None = None
     h: np.ndarray | None = None        # per-particle smoothing length
+    rho_rest: np.ndarray | None = None  # rest density (effect "buoyancy_nonboussinesq")
+    T_held: np.ndarray | None = None   # held theta of a fixed-temperature dummy, NaN elsewhere (properties)
+    T_mirror: np.ndarray | None = None  # fluid theta at the dummy's mirror point (rest density)
+    eta: np.ndarray | None = None      # dynamic viscosity (effect "variable_properties")
     rank: np.ndarray | None = None     # index of the dummy's mirror point in the cell-sorted mirror set
     heat_side: np.ndarray | None = None  # the side whose thermal condition the dummy carries (diagnostics)
     qd: np.ndarray | None = None       # diagnostics: heat the dummy passes into the fluid

@@ -149,8 +149,24 @@ def _check_effects(scene: dict) -> None:
         have = fluid["Pe"] is not None or (fluid["Pr"] is not None and (fluid["Re"] or fluid["Ra"]))
         if not have:
             raise SceneError("fluid.Pr", "missing; effect 'conduction' needs fluid.Pe, or fluid.Pr with fluid.Re or fluid.Ra")
-    if "buoyancy_nonboussinesq" in eff and fluid["epsilon"] is None:
-        raise SceneError("fluid.epsilon", "missing; effect 'buoyancy_nonboussinesq' needs a number in (0, 1]")
+    if "buoyancy_nonboussinesq" in eff:
+        eps = fluid["epsilon"]
+        if eps is None or not 0.0 < eps < 1.0:
+            raise SceneError("fluid.epsilon", ("missing; " if eps is None else f"got {eps!r}; ")
+                             + "effect 'buoyancy_nonboussinesq' needs a number in (0, 1) (T_h > T_c > 0 K)")
+        temps = [(f"domain.{s}.temperature", dom[s]["temperature"]) for s in walls if dom[s]["thermal"] == "fixed"]
+        temps.append(("initial.temperature", scene["initial"]["temperature"]))
+        if fluid["properties"] == "coolprop":
+            from .properties import coolprop_gas_range
+            lo, hi = coolprop_gas_range(fluid["p0"])
+            t_lo, t_hi = fluid["T0"] * (1.0 - eps), fluid["T0"] * (1.0 + eps)
+            if t_lo <= lo or t_hi >= hi:
+                raise SceneError("fluid.T0", f"T0 (1 -+ epsilon) = {t_lo:.6g}-{t_hi:.6g} K leaves CoolProp's range for "
+                                             f"air as a gas at p0 = {fluid['p0']:.6g} Pa; accepted: {lo:.6g} K < T < {hi:.6g} K")
+        for key, theta in temps:
+            if theta is not None and 1.0 + 2.0 * eps * theta <= 0.0:
+                raise SceneError(key, f"theta = {theta!r} gives T = T0 (1 + 2 epsilon theta) <= 0 K at epsilon = "
+                                      f"{eps!r}; accepted: theta > {-0.5 / eps:.6g}")
     if "buoyancy_boussinesq" in eff and "buoyancy_nonboussinesq" in eff:
         raise SceneError("effects", "choose one of 'buoyancy_boussinesq' and 'buoyancy_nonboussinesq'")
     if fluid["properties"] != "constant" and "variable_properties" not in eff:

@@ -83,6 +83,13 @@ CASES = [
     ("relax-above-1", lambda d: ["reference", BOUS, "--set", "reference.relax_velocity=1.5"],
      "reference.relax_velocity"),
     ("epsilon-above-1", lambda d: ["reference", NONB, "--set", "fluid.epsilon=1.5"], "fluid.epsilon"),
+    ("epsilon-1", lambda d: ["run", NONB, "--set", "fluid.epsilon=1.0"], "fluid.epsilon"),
+    ("epsilon-0", lambda d: ["run", NONB, "--set", "fluid.epsilon=0"], "fluid.epsilon"),
+    ("wall-below-0-K", lambda d: ["run", NONB, "--set", "domain.right.temperature=-1"], "domain.right.temperature"),
+    ("initial-below-0-K", lambda d: ["reference", NONB, "--set", "initial.temperature=-0.9"], "initial.temperature"),
+    ("coolprop-out-of-range", lambda d: ["run", NONB, "--set", "fluid.properties='coolprop'", "--set", "fluid.T0=150"],
+     "fluid.T0"),
+    ("nonboussinesq-continuity", lambda d: ["run", NONB, "--set", "numerics.density='continuity'"], "numerics.density"),
     ("resolution-not-whole", lambda d: ["run", POIS, "--set", "resolution=42"], "resolution"),
     # effects that need keys the scene lacks, or a solver that cannot take them
     ("conduction-needs-Pr", lambda d: ["run", POIS, "--set", 'effects=["pressure", "viscosity", "body_force", '

@@ -55,7 +55,7 @@ def test_missing_scene_file_and_unimplemented_effect_exit_2(tmp_path):
         'effects = ["pressure", "viscosity", "body_force", "no_slip_walls"]',
         'effects = ["pressure", "viscosity", "body_force", "no_slip_walls", "variable_properties"]'))
     proc = _sphv("run", str(bad), "--out", str(tmp_path / "o"))
-    assert proc.returncode == 2 and "'variable_properties' is not implemented in the SPH core" in proc.stderr
+    assert proc.returncode == 2 and "'variable_properties' needs effect 'buoyancy_nonboussinesq'" in proc.stderr
 
 
 @pytest.mark.parametrize("name, resolution", [("poiseuille", 40), ("taylor_green", 30)])

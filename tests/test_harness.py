@@ -42,13 +42,14 @@ metrics = ["l2_rel_error"]
 id = "sph.cavity"
 scene = "cavity_nonboussinesq"
 solver = "sph"
+set = ["numerics.density='continuity'"]
 levels = [10]
 metrics = ["nu_hot"]
   [[case.gate]]
   metric = "nu_hot"
   reference = {{ table = "converged_boussinesq", Ra = 1e4, quantity = "nu_avg" }}
   tolerance = 0.01
-  reason = "issue #9 goal; here only to show a pending case (the SPH core refuses the non-Boussinesq effect)"
+  reason = "here only to show a pending case (the SPH core refuses continuity density with the non-Boussinesq effect)"
 '''
 
 
@@ -105,7 +106,7 @@ def test_store_reuse_damage_force_and_pending(tmp_path):
     by = {g["name"]: g for g in gates}
     assert by["sph.conduction/l2_rel_error:order"]["status"] == "pass"
     pend = by["sph.cavity/nu_hot:value@finest"]
-    assert pend["status"] == "pending" and pend["note"].startswith("not available: effects:")
+    assert pend["status"] == "pending" and pend["note"].startswith("not available: numerics.density:")
     assert "Hortmann" in pend["reference_source"]
     # second run: everything from the store, same numbers
     runs2, gates2 = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
@@ -236,7 +237,8 @@ def test_converge_command_reports_order_and_gci(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     line = next(ln for ln in proc.stdout.splitlines() if ln.startswith("l2_rel_error"))
     assert float(line.split()[4]) > 1.0          # observed order (Celik) of the error
-    proc = _sphv("converge", "cavity_nonboussinesq", "--levels", "10,20,40", "--store", str(tmp_path / "s"))
+    proc = _sphv("converge", "cavity_nonboussinesq", "--levels", "10,20,40", "--set", "numerics.density='continuity'",
+                 "--store", str(tmp_path / "s"))
     assert proc.returncode == 2 and "not available" in proc.stdout
 
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from references import cli, published
-from references.properties import PropertyLaw, sutherland_mu
+from sphv_common.properties import PropertyLaw, sutherland_mu
 from references.result import solve
 from references.scene import case_from_scene, load
 from references.solver import thermodynamic_pressure

@@ -57,10 +57,14 @@ def test_bad_input_names_the_key(raw, key, words):
     assert "\n" not in str(err)
 
 
-def test_unimplemented_effect_is_refused_by_the_sph_core():
+def test_a_formulation_the_sph_core_does_not_offer_is_refused():
+    """Every effect of the schema is simulated now; continuity density with a rest density that follows
+    temperature is not (sph_core.parameters.check_effects), and is refused naming the key."""
     from sph_core.parameters import derive
     raw = BASE | {"effects": ["pressure", "viscosity", "conduction", "buoyancy_nonboussinesq"],
-                  "fluid": {"Re": 1.0, "Ra": 1e4, "Pr": 0.71, "epsilon": 0.3}, "body_force": {"g": [0.0, -1.0]}}
+                  "fluid": {"Re": 1.0, "Ra": 1e4, "Pr": 0.71, "epsilon": 0.3}, "body_force": {"g": [0.0, -1.0]},
+                  "numerics": {"density": "continuity"}}
     sc = resolve_scene(raw)
-    with pytest.raises(SceneError, match="'buoyancy_nonboussinesq' is not implemented in the SPH core"):
+    with pytest.raises(SceneError, match="takes summation density") as err:
         derive(sc)
+    assert err.value.key == "numerics.density"

@@ -19,7 +19,7 @@ pressure p0. Each check is a number, a bound, and whether the number is within i
   properties). c_p enters the diffusivity k/(rho c_p) as k does, and Pr = mu c_p/k combines them, so the
   same bound is taken for both (no study isolates them).
 * ``law_mu``, ``law_k`` -- max |mu*_law(T)/mu*_air(T) - 1| (and k*) over the range, mu* = mu(T)/mu(T0): the
-  scene's property law (``references.properties``: constant mu* = 1; Sutherland, with k* = mu*; CoolProp)
+  scene's property law (``sphv_common.properties``: constant mu* = 1; Sutherland, with k* = mu*; CoolProp)
   against real air. Same bound delta_prop. Sutherland's law is quoted accurate to about 2 % for air over
   a wide range (White, Viscous Fluid Flow, 3rd ed. 2006, Table 1-2: within 2 % over 170-1900 K).
 """
@@ -151,7 +151,7 @@ def _air(state: State):
 
 def run_checks(state: State, bounds: Bounds) -> list[Check]:
     """Every check of the module docstring for one gas state, against ``bounds``."""
-    from references.properties import PropertyLaw
+    from sphv_common.properties import PropertyLaw
 
     T, air, at0, beta = _air(state)
     span = {q: float((air[q].max() - air[q].min()) / at0[q]) for q in ("V", "L", "C", "Prandtl")}

@@ -141,7 +141,18 @@ def _cavity(scene, f, result):
         "steady_residual": _steady_residual(hist, scene["run"], scene),
         "average_samples": (c.get("average") or {}).get("samples", 0),
         "time_to_steady": result["t_end"] if result.get("stopped_by") == "steady_state" else None,
+        **_variable_density(result),
     }
+
+
+def _variable_density(result):
+    """p_th_ratio, max_density_error, neighbour counts and mass_drift of a non-Boussinesq run."""
+    vd = result.get("variable_density")
+    if not vd:
+        return {}
+    return {"p_th_ratio": vd["p_th_ratio"], "max_density_error": vd["max_density_error"],
+            "neighbours_min": vd["neighbours"]["min"], "neighbours_mean": vd["neighbours"]["mean"],
+            "neighbours_max": vd["neighbours"]["max"], "mass_drift": vd["mass_drift"]}
 
 
 def _slot(scene, f, result):

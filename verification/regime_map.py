@@ -115,8 +115,8 @@ def deviation_at(epsilons: list[float], deviations: list[float | None], eps: flo
 
 
 def sutherland_variation(T0: float, epsilon: float) -> float:
-    """(mu(T_h) - mu(T_c)) / mu(T0) of Sutherland's law (``references.properties``), T = T0 (1 -+ epsilon)."""
-    from references.properties import sutherland_mu
+    """(mu(T_h) - mu(T_c)) / mu(T0) of Sutherland's law (``sphv_common.properties``), T = T0 (1 -+ epsilon)."""
+    from sphv_common.properties import sutherland_mu
     return float((sutherland_mu(T0 * (1 + epsilon)) - sutherland_mu(T0 * (1 - epsilon))) / sutherland_mu(T0))
 
 

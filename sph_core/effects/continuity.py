@@ -74,6 +74,11 @@ def terms(cfg):
     from ..kernel import KERNEL_SUM
     if not cfg.moving and not cfg.initial:
         return []
+    if cfg.variable_density and not cfg.initial:
+        return [KERNEL_SUM, Term("summation density, walls at their rest density", "density",
+                                 "rho_a = m_a sum_f W_af + V_lat sum_d rho*_d W_ad (effects.variable_density)",
+                                 acc={"sw": "0.0", "sd": "0.0"}, pair={"walls": "sw += wab\nsd += s_rho_rest[b] * wab"},
+                                 finish="t_rho[a] = d_m * (s - sw) + prm_v_lat * sd")]
     if cfg.summation or cfg.initial:
         return [KERNEL_SUM, Term("summation density", "density", "rho_a = m_a sum_b W_ab",
                                  finish="t_rho[a] = d_m * s")]

@@ -93,6 +93,16 @@ def terms(cfg):
 
 
 @njit(parallel=True, cache=True, fastmath=FASTMATH)
+def equation_of_state_rest(rho, m, rho_rest, constants, p, vol):
+    """p_a = c0^2 (rho_a - rho*_a) + p_b against each particle's own rest density
+    (``constants = (c0, p_b)``; :mod:`.variable_density`), and V_a = m_a / rho_a."""
+    c0, p_b = constants
+    for a in prange(rho.size):
+        p[a] = eos(rho[a], rho_rest[a], c0, p_b)
+        vol[a] = m[a] / rho[a]
+
+
+@njit(parallel=True, cache=True, fastmath=FASTMATH)
 def equation_of_state(rho, m, constants, p, vol):
     """p_a from rho_a (linear EOS, ``constants = (rho0, c0, p_b)``), and the particle volume V_a = m_a / rho_a."""
     rho0, c0, p_b = constants

@@ -75,6 +75,13 @@ t_p[a] = pd
 t_rho[a] = inverse_eos(pd, prm_rho0, prm_c0, prm_p_b)
 t_vol[a] = d_m / t_rho[a]
 """
+    if cfg.variable_density:
+        # each dummy's own rest density; its volume stays the lattice site's (effects.variable_density)
+        finish = """
+pd = wall_pressure(spw, sbr, sw, prm_p_b)
+t_p[a] = pd
+t_rho[a] = inverse_eos(pd, d_rho_rest, prm_c0, prm_p_b)
+"""
     return [Term("wall pressure", "walls", "Adami et al. (2012) eq. 27", acc={"sw": "0.0", "spw": "0.0", "sbr": "0.0"},
                  pair={"fluid": pair}, finish=finish, wab=True,
                  imports={"sph_core.effects.walls": "wall_pressure", "sph_core.effects.pressure": "inverse_eos"})]
