@@ -328,10 +328,28 @@ class Simulation:
         mx, my, _, _ = self.mirror_points
         mls_fit(mx, my, self.mirror_nbrs.nbr, self.mirror_nbrs.cnt, f.x, f.y, f.h, fields, self.ghost_fallback,
                 (self.grid_params, self.ipx, self.ipy, self.params.h), fit)
+        ramp = self.wall_ramp()
         for name, src, offset, sign in self.ghosts:
+            if name == "T" and ramp < 1.0:          # a fixed wall's held value part way up its ramp
+                theta_i = 2.0 * self.scene["initial"]["temperature"]
+                offset = np.where(sign < 0.0, theta_i + ramp * (offset - theta_i), offset)
             getattr(w, name)[:] = offset + sign * fit[self.fit_fields.index(src), w.rank]
         if w.T_mirror is not None:
             w.T_mirror[:] = fit[self.fit_fields.index("T"), w.rank]
+
+    def wall_ramp(self) -> float:
+        """The fraction of the way the fixed walls' temperatures have come from ``initial.temperature``
+        (``run.wall_ramp``: a linear rise over that time; 1 once it is over, or without one)."""
+        ramp = self.scene["run"]["wall_ramp"]
+        return 1.0 if ramp <= 0.0 or self.t >= ramp else self.t / ramp
+
+    def held_temperature(self) -> np.ndarray:
+        """theta of each fixed-temperature dummy now (on its ramp), NaN elsewhere (``walls.T_held``)."""
+        ramp, held = self.wall_ramp(), self.walls.T_held
+        if ramp >= 1.0:
+            return held
+        theta_i = self.scene["initial"]["temperature"]
+        return theta_i + ramp * (held - theta_i)
 
     def rates(self) -> None:
         """The rates pass alone, from the current density, pressure and wall values."""

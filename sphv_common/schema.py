@@ -127,6 +127,9 @@ RUN_SECTION = {
     "max_density_error": Field("float", 0.01, "monitor: largest |rho/rho0 - 1| allowed", minimum=0.0,
                                exclusive_minimum=True),
     "max_mach": Field("float", 0.3, "monitor: largest rms Mach number allowed", minimum=0.0, exclusive_minimum=True),
+    "wall_ramp": Field("float", 0.0, "time over which the fixed wall temperatures rise linearly from "
+                       "initial.temperature to their values, a gentle start that leaves the steady state as it is "
+                       "(0: at once)", minimum=0.0),
     "min_dt_fraction": Field("float", 1e-3, "monitor: smallest time step allowed, as a fraction of the first",
                              minimum=0.0, maximum=1.0),
 }

@@ -25,7 +25,9 @@ EPS = 0.6
 
 
 def _cavity(*extra, resolution=16, eps=EPS):
-    return Simulation(scene("cavity_nonboussinesq", f"resolution={resolution}", f"fluid.epsilon={eps}", *extra))
+    """The scene's cavity with its walls at their temperatures from the start (no ramp) unless ``extra`` says."""
+    return Simulation(scene("cavity_nonboussinesq", f"resolution={resolution}", f"fluid.epsilon={eps}",
+                            "run.wall_ramp=0", *extra))
 
 
 def _warm(sim, amplitude=0.4):
@@ -127,3 +129,17 @@ def test_the_dummies_continue_the_rest_density_through_the_walls():
     top = (w.y > 1) & (w.x > 0.3) & (w.x < 0.7)
     even = sim.params.rho0 * sim.p_th_ratio / (1.0 + 2.0 * EPS * (0.5 - w.x[top]))
     assert np.max(np.abs(w.rho_rest[top] / even - 1.0)) < 1e-10
+
+
+def test_the_wall_ramp_starts_at_rest_density_and_reaches_the_wall_temperatures():
+    """run.wall_ramp: the fixed walls rise linearly from initial.temperature, so the start has no density
+    jump at the walls, half-way up a hot-wall ghost is 2 (theta_w / 2) - theta(x_m), and after the ramp
+    the walls hold their own temperatures."""
+    sim = _cavity("run.wall_ramp=2")
+    f, w = sim.fluid, sim.walls
+    assert np.max(np.abs(f.rho / f.rho_rest - 1.0)) < 1e-12
+    hot = ~np.isnan(w.T_held) & (w.T_held > 0)
+    for t, expected in ((1.0, 0.5), (3.0, 1.0)):       # fluid still at theta = 0: ghost = 2 theta_w(t)
+        sim.t = t
+        sim.evaluate()
+        assert np.max(np.abs(w.T[hot] - expected)) < 1e-12

@@ -47,4 +47,4 @@ class Properties:
         """eta and k of the fluid and (after this evaluation's ghost fit) of the dummies."""
         self._set(sim.fluid, sim.fluid.T)
         if sim.walls is not None:
-            self._set(sim.walls, RestState.wall_temperature(sim.walls))
+            self._set(sim.walls, RestState.wall_temperature(sim.walls, sim.held_temperature()))

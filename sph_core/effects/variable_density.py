@@ -86,19 +86,20 @@ class RestState:
         self.eta = sim.params.h / math.sqrt(sim.lattice_volume)
 
     @staticmethod
-    def wall_temperature(walls) -> np.ndarray:
-        """theta of each dummy for its properties: the held temperature on a fixed wall (``walls.T_held``,
-        NaN elsewhere), the mirrored fluid temperature (its ghost) on an adiabatic one."""
-        return np.where(np.isnan(walls.T_held), walls.T, walls.T_held)
+    def wall_temperature(walls, held) -> np.ndarray:
+        """theta of each dummy for its properties: the held temperature on a fixed wall (``held``, NaN
+        elsewhere), the mirrored fluid temperature (its ghost) on an adiabatic one."""
+        return np.where(np.isnan(held), walls.T, held)
 
 
     @staticmethod
-    def continued_temperature(walls, eps: float) -> np.ndarray:
+    def continued_temperature(walls, held, eps: float) -> np.ndarray:
         """T* of each dummy for its rest density: T*_w^2 / T*(x_m) behind a fixed-temperature wall (ln T
-        continued linearly through the wall), T*(x_m) behind an adiabatic one (continued evenly)."""
+        continued linearly through the wall; ``held`` its theta, NaN elsewhere), T*(x_m) behind an
+        adiabatic one (continued evenly)."""
         Tm = absolute_temperature(walls.T_mirror, eps)
-        fixed = ~np.isnan(walls.T_held)
-        Tw = absolute_temperature(np.where(fixed, walls.T_held, 0.0), eps)
+        fixed = ~np.isnan(held)
+        Tw = absolute_temperature(np.where(fixed, held, 0.0), eps)
         return np.where(fixed, Tw * Tw / Tm, Tm)
 
     def update_fluid(self, sim) -> float:
@@ -113,4 +114,4 @@ class RestState:
     def update_walls(self, sim, P: float) -> None:
         """Set ``walls.rho_rest`` from this evaluation's mirror-point temperatures (after the ghost fit)."""
         w = sim.walls
-        w.rho_rest[:] = self.rho0 * P / self.continued_temperature(w, self.epsilon)
+        w.rho_rest[:] = self.rho0 * P / self.continued_temperature(w, sim.held_temperature(), self.epsilon)
