@@ -40,7 +40,7 @@ BREAKDOWNS = (RuntimeError, ArithmeticError, np.linalg.LinAlgError)
 
 from . import equations, linsolvers
 from .grid import CavityGrid
-from sphv_common.properties import PropertyLaw
+from .properties import PropertyLaw
 
 GAMMA = 1.4   # ratio of specific heats of the ideal gas (air; Le Quéré et al. 2005)
 

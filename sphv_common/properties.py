@@ -45,15 +45,6 @@ def _coolprop_table(p0: float, t_lo: float, t_hi: float, n: int = 400):
     return T, mu, k
 
 
-@functools.lru_cache(maxsize=8)
-def coolprop_gas_range(p0: float) -> tuple[float, float]:
-    """The temperatures [K] over which CoolProp's air is a gas at p0: from its dew point at p0 (below it the
-    low-Mach ideal-gas model does not apply, and CoolProp returns the liquid's properties) to its ``Tmax``."""
-    from CoolProp.CoolProp import PropsSI
-
-    return float(PropsSI("T", "P", p0, "Q", 1, "Air")), float(PropsSI("Tmax", "Air"))
-
-
 def coolprop_prandtl(T0: float, p0: float) -> float:
     """Prandtl number of real air at (T0, p0) from CoolProp."""
     from CoolProp.CoolProp import PropsSI

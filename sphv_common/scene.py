@@ -9,6 +9,7 @@ value is read as a TOML value, or as a bare string if it is not one.
 from __future__ import annotations
 
 import copy
+import functools
 import math
 import tomllib
 from pathlib import Path
@@ -157,8 +158,7 @@ def _check_effects(scene: dict) -> None:
         temps = [(f"domain.{s}.temperature", dom[s]["temperature"]) for s in walls if dom[s]["thermal"] == "fixed"]
         temps.append(("initial.temperature", scene["initial"]["temperature"]))
         if fluid["properties"] == "coolprop":
-            from .properties import coolprop_gas_range
-            lo, hi = coolprop_gas_range(fluid["p0"])
+            lo, hi = _coolprop_gas_range(fluid["p0"])
             t_lo, t_hi = fluid["T0"] * (1.0 - eps), fluid["T0"] * (1.0 + eps)
             if t_lo <= lo or t_hi >= hi:
                 raise SceneError("fluid.T0", f"T0 (1 -+ epsilon) = {t_lo:.6g}-{t_hi:.6g} K leaves CoolProp's range for "
@@ -188,6 +188,15 @@ def _check_effects(scene: dict) -> None:
                 raise SceneError(f"domain.{s}.thermal", "the scene has no thermal effect; accepted: 'none'")
     if walls and eff & {"pressure", "viscosity"} and "no_slip_walls" not in eff:
         raise SceneError("effects", "a moving fluid with wall sides needs effect 'no_slip_walls'")
+
+
+@functools.lru_cache(maxsize=8)
+def _coolprop_gas_range(p0: float) -> tuple[float, float]:
+    """The temperatures [K] over which CoolProp's air is a gas at p0: from its dew point at p0 (below it the
+    low-Mach ideal-gas model does not apply, and CoolProp returns the liquid's properties) to its ``Tmax``."""
+    from CoolProp.CoolProp import PropsSI
+
+    return float(PropsSI("T", "P", p0, "Q", 1, "Air")), float(PropsSI("Tmax", "Air"))
 
 
 def parse_override(text: str) -> tuple[list[str], Any]:
