@@ -6,7 +6,8 @@ cache-load time of the first force evaluation is reported apart), repeats
 ``--repeats`` times and reports the median particle-steps per second and pair
 interactions per second (pairs within 2h, counted once per step for one pass;
 each step runs the density and the rates pass over them). The Boussinesq
-cavity as shipped follows at the same sizes (its pairs: fluid-fluid only). The per-effect cost
+cavity as shipped follows at the same sizes (its pairs: fluid-fluid only), then the non-Boussinesq
+cavity as shipped with its cost over the Boussinesq one. The per-effect cost
 is the median time per particle-step of scene variants that add one effect
 at a time. Where PySPH is importable (or ``--pysph-python`` names an
 interpreter that has it), its own Taylor-Green example runs beside ours with
@@ -65,6 +66,8 @@ def _time_steps(sim: Simulation, steps: int) -> float:
 
 CAVITY = SCENE_DIR / "cavity_boussinesq.toml"
 """The Boussinesq cavity as shipped (issue #8): walls, buoyancy, conduction, shifting, Ra 1e5."""
+LEQUERE = SCENE_DIR / "cavity_lequere.toml"
+"""The non-Boussinesq cavity as shipped (issue #9): rest density, exact buoyancy, Sutherland, h per particle."""
 
 
 def measure(resolution: int, threads: int, steps: int, repeats: int, extra=(), scene_file=None) -> dict:
@@ -152,6 +155,22 @@ def main(args) -> int:
             out["cavity"].append(m)
             print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
                   f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}")
+    print(f"\nnon-Boussinesq cavity as shipped (the Le Quere scene: epsilon 0.6, Sutherland, h per particle; "
+          f"from its start at T0), {args.steps} steps x {args.repeats} repeats, and its step's cost over the "
+          f"Boussinesq cavity's (issue #9 goal: at most 1.5):")
+    out["cavity_nonboussinesq"] = []
+    for n in sizes:
+        res = int(round(math.sqrt(n)))
+        for t in threads:
+            if t > numba.config.NUMBA_NUM_THREADS:
+                continue
+            m = measure(res, t, args.steps, args.repeats, scene_file=LEQUERE)
+            base = next(c for c in out["cavity"] if c["resolution"] == res and c["threads"] == t)
+            m["cost_over_boussinesq"] = base["particle_steps_per_s"] / m["particle_steps_per_s"]
+            out["cavity_nonboussinesq"].append(m)
+            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
+                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}"
+                  f"   x{m['cost_over_boussinesq']:.2f}")
     res = int(round(math.sqrt(sizes[0])))
     t = max(threads)
     t = min(t, numba.config.NUMBA_NUM_THREADS)
