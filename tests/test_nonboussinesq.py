@@ -81,13 +81,17 @@ def test_exact_buoyancy_is_the_mean_free_boussinesq_one_over_p():
     assert abs(sim.p_th_ratio - (1.0 + 2.0 * EPS * theta_m)) < 1e-14
 
 
-def test_h_follows_the_rest_volume():
-    """h_a^2 rho*_a / m_a is the lattice's h^2 / V_lat for every particle (h = eta (m/rho*)^(1/2))."""
+def test_h_follows_the_rest_volume_and_never_falls_below_the_lattice_h():
+    """h_a = max(eta (m_a/rho*_a)^(1/2), h) with eta = h / V_lat^(1/2): h_a^2 rho*_a / m_a is the lattice's
+    h^2 / V_lat wherever the rest volume has grown, and h_a = h wherever it has shrunk."""
     sim = _cavity()
     f = _warm(sim)
+    h = sim.params.h
+    grown = f.m / f.rho_rest > sim.lattice_volume
     ratio = f.h * f.h * f.rho_rest / f.m
-    assert np.max(np.abs(ratio * sim.lattice_volume / sim.params.h ** 2 - 1.0)) < 1e-12
-    assert f.h.max() / f.h.min() > 1.3                    # a real spread: T* from 0.56 to 1.6
+    assert np.max(np.abs(ratio[grown] * sim.lattice_volume / h ** 2 - 1.0)) < 1e-12
+    assert np.all(f.h[~grown] == h) and grown.sum() > 20 and (~grown).sum() > 20
+    assert f.h.max() / h > 1.2                            # a real spread: T* up to 1.6
 
 
 def test_properties_follow_sutherland_and_the_walls_take_their_own():

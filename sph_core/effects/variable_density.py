@@ -31,7 +31,16 @@ absolute temperature over T0 is T*_a = 1 + 2 epsilon theta_a):
   the compression (about 1 % at c0 = 10 U_b), the rest volume is known before
   the density pass that needs h, and it carries no acoustic noise, so h and
   rho are not solved for together (grad-h terms are left out: h varies on
-  the scale of the temperature field, not of the particle spacing).
+  the scale of the temperature field, not of the particle spacing). h never
+  falls below the lattice's h = h_over_dx dx: a cooling layer beside a wall
+  contracts towards the wall, not along it, so its particles keep the
+  spacing dx along the wall (as the wall's dummies do) and crowd only across
+  it; an h that followed their volume down would resolve that spacing with
+  h/dx < 1.3 (0.8 dx at T* = 0.4). Measured (Ra 1e4, 20 per side, constant
+  properties, wall ramp 2): without the floor epsilon 0.4 stopped on the
+  density monitor at t = 3.2 and 0.6 at 1.8; with it epsilon 0.4 ran to t = 10
+  with every monitor green (largest density error 0.56 %), 0.6 to t = 3.7. The
+  cost is more neighbours for the cold particles (up to 1 / T*_min times).
 
 The walls: a dummy's rest density continues the fluid's through the wall. It
 is rho*_d = rho0 P / T*_d with T*(x_m) the fluid temperature at the dummy's
@@ -84,6 +93,7 @@ class RestState:
         self.epsilon = sim.params.epsilon
         self.rho0 = sim.params.rho0
         self.eta = sim.params.h / math.sqrt(sim.lattice_volume)
+        self.h0 = sim.params.h
 
     @staticmethod
     def wall_temperature(walls, held) -> np.ndarray:
@@ -109,6 +119,7 @@ class RestState:
         P = thermodynamic_pressure(f.m, f.T, eps)
         np.divide(self.rho0 * P, absolute_temperature(f.T, eps), out=f.rho_rest)
         np.multiply(np.sqrt(f.m / f.rho_rest), self.eta, out=f.h)
+        np.maximum(f.h, self.h0, out=f.h)
         return P
 
     def update_walls(self, sim, P: float) -> None:
