@@ -101,7 +101,6 @@ class RestState:
         elsewhere), the mirrored fluid temperature (its ghost) on an adiabatic one."""
         return np.where(np.isnan(held), walls.T, held)
 
-
     @staticmethod
     def continued_temperature(walls, held, eps: float) -> np.ndarray:
         """T* of each dummy for its rest density: T*_w^2 / T*(x_m) behind a fixed-temperature wall (ln T
