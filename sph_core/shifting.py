@@ -107,15 +107,15 @@ g11 += dv * gsy
 """
     acc = ["c0x", "c0y", "g00", "g01", "g10", "g11"]
     finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
+    if not cfg.summation:
+        pair += "drr = s_rho[b] - d_rho\ng30 += drr * gsx\ng31 += drr * gsy\n"
+        acc += ["g30", "g31"]
+        finish += "t_grho[a, 0] = g30\nt_grho[a, 1] = g31\n"
     pairs = {"fluid": pair, "walls": pair}
     if cfg.variable_density:
         # the rest-volume fraction sum_b V*_b W_ab is what is uniform: a fluid neighbour counts with its
         # rest volume m_b / rho*_b (in units of V_lat), a dummy with V_lat
         pairs["fluid"] = pair.replace("c0x += sw", "sw *= s_m[b] / (s_rho_rest[b] * prm_v_lat)\nc0x += sw")
-    if not cfg.summation:
-        pair += "drr = s_rho[b] - d_rho\ng30 += drr * gsx\ng31 += drr * gsy\n"
-        acc += ["g30", "g31"]
-        finish += "t_grho[a, 0] = g30\nt_grho[a, 1] = g31\n"
     return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, rho",
                  acc={k: "0.0" for k in acc}, pair=pairs, finish=finish,
                  imports={"sph_core.shifting": "shift_weight"}, wab=True)]
