@@ -49,6 +49,9 @@ def test_celik_2008_table_1_first_column():
 
 def test_oscillatory_and_degenerate_sequences_are_flagged():
     assert "oscillatory" in gci(1.0, 1.1, 0.95, 2.0, 2.0).note
+    # the SPH cavity at Ra 1e5, 200 / 100 / 50 per side: the change grows on refinement
+    assert "divergent" in gci(4.52284, 4.49517, 4.48382, 2.0, 2.0).note
+    assert "divergent" not in gci(1.0, 1.01, 1.05, 2.0, 2.0).note
     res = gci(1.0, 1.0, 1.2, 2.0, 2.0)
     assert math.isnan(res.p) and "undefined" in res.note
     with pytest.raises(ValueError):

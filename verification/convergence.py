@@ -21,7 +21,9 @@ solved by fixed-point iteration (q = 0 and p closed-form when r21 = r32);
     GCI_fine^21 = 1.25 e_a^21 / (r21^p - 1)                                  (eq. 5c)
 
 s < 0 marks oscillatory convergence (Celik et al. report p from |.| then,
-but the extrapolation is doubtful); ``note`` says so.  For N cells in d
+but the extrapolation is doubtful); ``note`` says so, and it says so too when
+the change grows under refinement (|eps21| > |eps32| with equal ratios), where
+the |.| of eq. 3a hides a negative order.  For N cells in d
 dimensions on a domain of volume V, h = (V/N)^(1/d) (eq. 1).
 """
 from __future__ import annotations
@@ -84,6 +86,11 @@ def gci(phi1: float, phi2: float, phi3: float, r21: float, r32: float, fs: float
                          math.nan, math.nan, r21, r32, s, it, "; ".join(note))
     if s < 0:
         note.append("oscillatory convergence (s < 0)")
+    if abs(phi2 - phi1) > abs(phi3 - phi2) and abs(r21 - r32) < 1e-9:
+        # with equal ratios a converging sequence has |eps21| = |eps32| / r^p < |eps32|; Celik's |.| in
+        # eq. 3a would still return a positive p and an "extrapolated" value on the wrong side
+        note.append("divergent: the change grew under refinement (|eps21| > |eps32|); not in the asymptotic "
+                    "range, so p and the extrapolation say nothing")
     if it >= 500:
         note.append("order iteration did not settle")
     rp = r21 ** p
