@@ -41,9 +41,24 @@ def terms(cfg):
 
 
 def wall_heat(sim) -> dict[str, float]:
-    """Heat per unit time passed into the fluid by each wall side, by side name (walls of thermal scenes)."""
+    """Heat per unit time passed into the fluid by each wall side, by side name (walls of thermal scenes).
+
+    Taken at the force evaluation of the step just made when the runner asked for it
+    (``sim.measure_heat``; :meth:`.simulation.Simulation.evaluate` keeps it), so that it is the
+    heat the step applied: after the evaluation the second half-kick and the shift move T and the
+    particles, and the wall-fluid pairs taken then, with the evaluation's neighbour lists and ghost
+    values, are not those the energy equation used (in the non-Boussinesq cavity at epsilon 0.6 the
+    sampled walls passed 3.3e-4 net while the heat content stayed flat to 1e-5). Otherwise
+    (between steps, in tests) from the present arrays."""
     if "wall_heat" not in sim.passes:
         return {}
+    if sim.heat_at_evaluation is not None:
+        return dict(sim.heat_at_evaluation[0])
+    return wall_heat_now(sim)
+
+
+def wall_heat_now(sim) -> dict[str, float]:
+    """:func:`wall_heat` from the arrays as they are now."""
     sim._call("wall_heat")
     sums = sim.fluid.qwall.sum(axis=0)
     present = set(np.unique(sim.walls.heat_side).tolist())
@@ -52,7 +67,15 @@ def wall_heat(sim) -> dict[str, float]:
 
 def dummy_heat(sim) -> np.ndarray:
     """The heat per unit time each dummy passes into the fluid, q_d = sum_a lambda_a q_ad: the
-    wall-fluid pair terms of :func:`wall_heat` gathered on the dummy's side of the pair."""
+    wall-fluid pair terms of :func:`wall_heat` gathered on the dummy's side of the pair (taken at
+    the evaluation as :func:`wall_heat` is)."""
+    if sim.heat_at_evaluation is not None:
+        return sim.heat_at_evaluation[1]
+    return dummy_heat_now(sim)
+
+
+def dummy_heat_now(sim) -> np.ndarray:
+    """:func:`dummy_heat` from the arrays as they are now."""
     sim._call("dummy_heat")
     return sim.walls.qd
 

@@ -199,6 +199,8 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
         dt = stable_dt(sim)
         if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
             dt = target - sim.t
+        # wall heats of a step that ends at a diagnostics time (or the end) are taken at its evaluation
+        sim.measure_heat = sim.t + dt >= min(next_diag, t_end) * (1 - 1e-12)
         kick_drift_kick(sim, dt)
         if sim.step_count % MONITOR_EVERY == 0:
             tripped = monitors.check(sim, runc, stable_dt(sim), dt0)

@@ -115,6 +115,8 @@ class Simulation:
         self._check_bindings()
         self._initial_density(scene)
         self.p_th_ratio = None
+        self.measure_heat = False          # the runner sets it for a step that ends at a diagnostics time
+        self.heat_at_evaluation = None     # (heat per side, heat per dummy) of the last evaluation, if measured
         self.rest_state = RestState(self) if cfg.variable_density else None
         self.properties = Properties(self) if cfg.variable_properties else None
         self.evaluate()
@@ -277,6 +279,7 @@ class Simulation:
         half-step velocities (see :mod:`.integrator`).
         """
         f, P = self.fluid, self.params
+        self.heat_at_evaluation = None
         early_ghosts = self.rest_state is not None and self.walls is not None
         if self.rest_state is not None:
             self.p_th_ratio = self.rest_state.update_fluid(self)   # P, rho*, h from T (before the neighbours)
@@ -308,6 +311,9 @@ class Simulation:
         if self.walls is not None:
             self.wall_condition(ghosts=not early_ghosts)
         self.rates()
+        if self.measure_heat and "wall_heat" in self.passes:
+            from . import diagnostics
+            self.heat_at_evaluation = (diagnostics.wall_heat_now(self), diagnostics.dummy_heat_now(self).copy())
 
     def wall_condition(self, ghosts: bool = True) -> None:
         """Dummy pressure, density and volume, then (unless already taken this evaluation) every ghost

@@ -147,3 +147,20 @@ def test_the_wall_ramp_starts_at_rest_density_and_reaches_the_wall_temperatures(
         sim.t = t
         sim.evaluate()
         assert np.max(np.abs(w.T[hot] - expected)) < 1e-12
+
+
+def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
+    """A step that ends at a diagnostics time keeps the wall heats of its own force evaluation: their sum
+    is sum m dT of that evaluation (the energy equation's rate) to round-off. Taken after the step, with
+    the particles kicked and shifted, the same pairs give another number (diagnostics.wall_heat)."""
+    sim = _cavity("fluid.properties='sutherland'")
+    _warm(sim)
+    for _ in range(5):
+        kick_drift_kick(sim, stable_dt(sim))
+    sim.measure_heat = True
+    kick_drift_kick(sim, stable_dt(sim))
+    f = sim.fluid
+    rate = float(np.sum(f.m * f.dT))
+    kept = sum(diagnostics.wall_heat(sim).values())
+    assert abs(kept - rate) <= 1e-12 * sum(abs(v) for v in diagnostics.wall_heat(sim).values())
+    assert abs(sum(diagnostics.wall_heat_now(sim).values()) - rate) > 1e-9
