@@ -195,7 +195,11 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
             return f"interrupted: {stop.name} at step {sim.step_count}, t = {sim.t:.6g}", snapshots
         if sim.step_count >= runc["max_steps"]:
             return f"max_steps: stopped at step {sim.step_count} (run.max_steps), t = {sim.t:.6g}", snapshots
-        target = min(t_end, next_out, next_ckpt, next_diag)
+        # steps land on outputs and checkpoints; diagnostics are taken at the first step end past their time:
+        # a step cut short to land on it would start from the state just after the last shift, with no
+        # drift to answer it, and its wall heats were biased (the non-Boussinesq cavity, epsilon 0.6, 50 per
+        # side: a net -2.5e-4 through the walls sampled so, against -8e-6 from its heat content)
+        target = min(t_end, next_out, next_ckpt)
         dt = stable_dt(sim)
         if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:
             dt = target - sim.t
