@@ -43,7 +43,7 @@ def test_the_start_is_at_rest_density_with_the_lattice_h():
     support of a fixed-temperature wall, whose dummies start at the wall's T*_w^2 (variable_density)."""
     sim = _cavity()
     f = sim.fluid
-    assert sim.p_th_ratio == 1.0
+    assert abs(sim.p_th_ratio - 1.0) < 1e-14              # round-off of the pairwise sum
     far = (f.x > 2.0 * sim.params.h) & (f.x < 1.0 - 2.0 * sim.params.h)
     assert np.max(np.abs(f.rho[far] / f.rho_rest[far] - 1.0)) < 1e-12
     assert np.max(np.abs(f.h / sim.params.h - 1.0)) < 1e-12

@@ -15,9 +15,12 @@ absolute temperature over T0 is T*_a = 1 + 2 epsilon theta_a):
 
       P = sum_a m_a T*_a / sum_a m_a,
 
-  the mass-weighted mean temperature over T0, exact at every evaluation (both
-  sums taken with ``math.fsum``, correctly rounded and so independent of the
-  particles' order and of the thread count). It is the FiPy reference's
+  the mass-weighted mean temperature over T0, exact at every evaluation: the
+  total mass is summed once with ``math.fsum`` (the masses never change), and
+  sum m T* with numpy's pairwise sum over the cell-ordered arrays, whose order
+  depends on the positions only, so P does not depend on the thread count and
+  a resumed run repeats it bit for bit (``math.fsum`` there cost 1.3 ms a step
+  at 4e4 particles, an eighth of the step). It is the FiPy reference's
   ``thermodynamic_pressure`` (``references.solver``) for particles;
 * the equation of state measures each particle's compression against its own
   rest density, p_a = c0^2 (rho_a - rho*_a) + p_b, so p carries only the
@@ -76,9 +79,11 @@ import math
 import numpy as np
 
 
-def thermodynamic_pressure(m: np.ndarray, theta: np.ndarray, epsilon: float) -> float:
-    """P = p_th / p0 = sum_a m_a T*_a / sum_a m_a with T*_a = 1 + 2 epsilon theta_a (correctly rounded sums)."""
-    return math.fsum(m * (1.0 + 2.0 * epsilon * theta)) / math.fsum(m)
+def thermodynamic_pressure(m: np.ndarray, theta: np.ndarray, epsilon: float, mass: float | None = None) -> float:
+    """P = p_th / p0 = sum_a m_a T*_a / sum_a m_a with T*_a = 1 + 2 epsilon theta_a (``mass``: sum_a m_a,
+    if known)."""
+    total = math.fsum(m) if mass is None else mass
+    return float(np.sum(m * (1.0 + 2.0 * epsilon * theta))) / total
 
 
 def absolute_temperature(theta, epsilon: float):
@@ -94,6 +99,7 @@ class RestState:
         self.rho0 = sim.params.rho0
         self.eta = sim.params.h / math.sqrt(sim.lattice_volume)
         self.h0 = sim.params.h
+        self.mass = math.fsum(sim.fluid.m)
 
     @staticmethod
     def wall_temperature(walls, held) -> np.ndarray:
@@ -115,7 +121,7 @@ class RestState:
         """Set ``fluid.rho_rest`` and ``fluid.h`` from the temperatures (before the neighbour search,
         which sizes its cells from h); return P."""
         f, eps = sim.fluid, self.epsilon
-        P = thermodynamic_pressure(f.m, f.T, eps)
+        P = thermodynamic_pressure(f.m, f.T, eps, self.mass)
         np.divide(self.rho0 * P, absolute_temperature(f.T, eps), out=f.rho_rest)
         np.multiply(np.sqrt(f.m / f.rho_rest), self.eta, out=f.h)
         np.maximum(f.h, self.h0, out=f.h)
