@@ -217,19 +217,17 @@ def cavity(sim, averaged: bool = False) -> dict:
         "v_profile": probes["v_profile"].tolist(), "T_profile": probes["T_profile"].tolist(),
         "midplane_heat": float(probes["midplane_heat"][0]), "size": list(sim.layout.size),
         "volume_fraction": sim.lattice_volume / (P.dx * P.dx), "average": average,
-        **({"p_th_ratio": sim.p_th_ratio} if sim.rest_state is not None else {}),
     }
 
 
 def variable_density(sim) -> dict:
     """The checks of a rest density that follows temperature (:mod:`.effects.variable_density`):
-    ``p_th_ratio`` and the mass-weighted mean of T* it must equal, ``max_density_error``
+    ``p_th_ratio``, ``max_density_error``
     max |rho_a / rho*_a - 1|, the neighbour counts (fluid and wall neighbours of each fluid
     particle: min, mean, max) and ``mass_drift`` |sum m - M0| / M0 (M0 the masses set at t = 0)."""
-    from .effects.variable_density import thermodynamic_pressure
     f = sim.fluid
     counts = sim.fluid_nbrs.cnt[:f.n] + (sim.wall_nbrs.cnt[:f.n] if sim.wall_nbrs is not None else 0)
-    return {"p_th_ratio": sim.p_th_ratio, "mean_T_ratio": thermodynamic_pressure(f.m, f.T, sim.params.epsilon),
+    return {"p_th_ratio": sim.p_th_ratio,
             "max_density_error": float(np.max(np.abs(f.rho / f.rho_rest - 1.0))),
             "neighbours": {"min": int(counts.min()), "mean": float(counts.mean()), "max": int(counts.max())},
             "mass_drift": abs(float(np.sum(f.m)) - sim.initial_mass) / sim.initial_mass}

@@ -34,45 +34,34 @@ def laplacian_factor(kernel_sum, second_moment):
 
 
 def terms(cfg, stage):
-    """The Laplacian factors as terms of the kernel-sum (``density``) or ``density_rate`` pass."""
+    """The Laplacian factors as terms of the kernel-sum (``density``) or ``density_rate`` pass.
+
+    With effect ``buoyancy_nonboussinesq`` the kernel-sum pass takes them for unequal neighbour
+    volumes, lambda_a = -2 / sum_b V_b r_ab^2 F_ab (V_b of the last evaluation): the operator
+    2 sum_b V_b (f_a - f_b) F_ab is then exact for |r|^2 with the volumes it is applied with (a hot
+    neighbour's volume is up to 4 times a cold one's); with equal volumes V_b = 1 / sigma_a it is the
+    factor above.
+    """
     from dataclasses import replace
 
     from .assembly import Term
     from .kernel import KERNEL_SUM
+    unequal = cfg.variable_density and stage == "density"
+    vb, sigma, sigma_doc, label = (("s_vol[b] * ", "1.0", "", ", unequal volumes") if unequal
+                                   else ("", "s", " sigma_a", ""))
     out = []
-    if cfg.variable_density and stage == "density":
-        return _unequal_volumes(cfg, stage)
     if cfg.renorm_viscosity:
-        out.append(Term("Laplacian factor, viscosity", stage, "lambda_a = -2 sigma_a / sum_b r^2 (dW/dr)/r",
-                        acc={"mv": "0.0"}, pair={"fluid": "mv += r2 * dwr", "walls": "mv += r2 * dwr"},
-                        finish="t_lam_v[a] = laplacian_factor(s, mv)",
+        pair = f"mv += {vb}r2 * dwr"
+        out.append(Term(f"Laplacian factor, viscosity{label}", stage,
+                        f"lambda_a = -2{sigma_doc} / sum_b {'V_b ' if unequal else ''}r^2 (dW/dr)/r",
+                        acc={"mv": "0.0"}, pair={"fluid": pair, "walls": pair},
+                        finish=f"t_lam_v[a] = laplacian_factor({sigma}, mv)",
                         imports={"sph_core.laplacian": "laplacian_factor"}))
     if cfg.renorm_conduction:
-        pair = "mc += r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
-        out.append(Term("Laplacian factor, conduction", stage, "lambda_a = -2 sigma_a / sum_b r^2 F_ab",
+        pair = f"mc += {vb}r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
+        out.append(Term(f"Laplacian factor, conduction{label}", stage,
+                        f"lambda_a = -2{sigma_doc} / sum_b {'V_b ' if unequal else ''}r^2 F_ab",
                         acc={"mc": "0.0"}, pair={"fluid": pair, "walls": pair},
-                        finish="t_lam_c[a] = laplacian_factor(s, mc)",
+                        finish=f"t_lam_c[a] = laplacian_factor({sigma}, mc)",
                         imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
     return [replace(KERNEL_SUM, stage=stage)] + out if out else []
-
-
-def _unequal_volumes(cfg, stage):
-    """The factors for unequal neighbour volumes, lambda_a = -2 / sum_b V_b r_ab^2 F_ab (V_b of the
-    last evaluation): the operator 2 sum_b V_b (f_a - f_b) F_ab is then exact for |r|^2 with the
-    volumes it is applied with (effect ``buoyancy_nonboussinesq``, where a hot neighbour's volume is
-    up to 4 times a cold one's); with equal volumes V_b = 1 / sigma_a it is the factor above."""
-    from .assembly import Term
-    out = []
-    if cfg.renorm_viscosity:
-        pair = "mv += s_vol[b] * r2 * dwr"
-        out.append(Term("Laplacian factor, viscosity, unequal volumes", stage,
-                        "lambda_a = -2 / sum_b V_b r^2 (dW/dr)/r", acc={"mv": "0.0"},
-                        pair={"fluid": pair, "walls": pair}, finish="t_lam_v[a] = laplacian_factor(1.0, mv)",
-                        imports={"sph_core.laplacian": "laplacian_factor"}))
-    if cfg.renorm_conduction:
-        pair = "mc += s_vol[b] * r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
-        out.append(Term("Laplacian factor, conduction, unequal volumes", stage,
-                        "lambda_a = -2 / sum_b V_b r^2 F_ab", acc={"mc": "0.0"},
-                        pair={"fluid": pair, "walls": pair}, finish="t_lam_c[a] = laplacian_factor(1.0, mc)",
-                        imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
-    return out

@@ -198,7 +198,7 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
         # steps land on outputs and checkpoints; diagnostics are taken at the first step end past their time:
         # a step cut short to land on it would start from the state just after the last shift, with no
         # drift to answer it, and its wall heats were biased (the non-Boussinesq cavity, epsilon 0.6, 50 per
-        # side: a net -2.5e-4 through the walls sampled so, against -8e-6 from its heat content)
+        # side: a net -2.5e-4 through the walls sampled so, while its heat content changed by under 1e-5)
         target = min(t_end, next_out, next_ckpt)
         dt = stable_dt(sim)
         if sim.t + dt >= target * (1 - 1e-12) and target > sim.t:

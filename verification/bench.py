@@ -121,6 +121,27 @@ def pysph_taylor_green(python: str, nx: int, threads: int, h_over_dx: float, t_e
 BASE_OVERRIDES: list[str] = []
 
 
+def _scene_rows(scene_file, extra, sizes, threads, args, base=None) -> list[dict]:
+    """:func:`measure` a shipped scene at every size and thread count, printing a row for each; with
+    ``base`` (the rows of another scene at the same sizes) also its cost over that scene's step."""
+    rows = []
+    for n in sizes:
+        res = int(round(math.sqrt(n)))
+        for t in threads:
+            if t > numba.config.NUMBA_NUM_THREADS:
+                continue
+            m = measure(res, t, args.steps, args.repeats, extra, scene_file=scene_file)
+            cost = ""
+            if base is not None:
+                ref = next(c for c in base if c["resolution"] == res and c["threads"] == t)
+                m["cost_over_boussinesq"] = ref["particle_steps_per_s"] / m["particle_steps_per_s"]
+                cost = f"   x{m['cost_over_boussinesq']:.2f}"
+            rows.append(m)
+            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
+                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}{cost}")
+    return rows
+
+
 def main(args) -> int:
     BASE_OVERRIDES[:] = args.overrides
     sizes = [int(s) for s in args.sizes.split(",")]
@@ -145,32 +166,11 @@ def main(args) -> int:
     out["numba_threading_layer"] = numba.threading_layer()
     print(f"\nBoussinesq cavity as shipped (Ra 1e5, walls, buoyancy, conduction, shifting), "
           f"{args.steps} steps x {args.repeats} repeats:")
-    out["cavity"] = []
-    for n in sizes:
-        res = int(round(math.sqrt(n)))
-        for t in threads:
-            if t > numba.config.NUMBA_NUM_THREADS:
-                continue
-            m = measure(res, t, args.steps, args.repeats, ["fluid.Ra=1e5"], scene_file=CAVITY)
-            out["cavity"].append(m)
-            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
-                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}")
+    out["cavity"] = _scene_rows(CAVITY, ["fluid.Ra=1e5"], sizes, threads, args)
     print(f"\nnon-Boussinesq cavity as shipped (the Le Quere scene: epsilon 0.6, Sutherland, h per particle; "
           f"from its start at T0), {args.steps} steps x {args.repeats} repeats, and its step's cost over the "
           f"Boussinesq cavity's (issue #9 goal: at most 1.5):")
-    out["cavity_nonboussinesq"] = []
-    for n in sizes:
-        res = int(round(math.sqrt(n)))
-        for t in threads:
-            if t > numba.config.NUMBA_NUM_THREADS:
-                continue
-            m = measure(res, t, args.steps, args.repeats, scene_file=LEQUERE)
-            base = next(c for c in out["cavity"] if c["resolution"] == res and c["threads"] == t)
-            m["cost_over_boussinesq"] = base["particle_steps_per_s"] / m["particle_steps_per_s"]
-            out["cavity_nonboussinesq"].append(m)
-            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
-                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}"
-                  f"   x{m['cost_over_boussinesq']:.2f}")
+    out["cavity_nonboussinesq"] = _scene_rows(LEQUERE, [], sizes, threads, args, base=out["cavity"])
     res = int(round(math.sqrt(sizes[0])))
     t = max(threads)
     t = min(t, numba.config.NUMBA_NUM_THREADS)

@@ -13,10 +13,10 @@ are defined), mu* and k* the laws of ``fluid.properties`` in
 interpolated). A pair takes the harmonic mean of its two coefficients
 (:mod:`.viscosity`, :mod:`.conduction`): the series resistance of two
 half-spacings, which keeps the flux continuous where the coefficient jumps
-(Cleary & Monaghan 1999). A dummy takes the coefficients at the temperature its
-rest density follows (:meth:`.variable_density.RestState.wall_temperature`:
-its wall's own on a fixed-temperature wall, the mirrored fluid's on an
-adiabatic one).
+(Cleary & Monaghan 1999). A dummy takes the coefficients at
+:meth:`.variable_density.RestState.wall_temperature`: its wall's own
+temperature (on its ramp) behind a fixed-temperature wall, the mirrored
+fluid's behind an adiabatic one.
 """
 from __future__ import annotations
 
