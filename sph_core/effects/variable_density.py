@@ -19,8 +19,9 @@ absolute temperature over T0 is T*_a = 1 + 2 epsilon theta_a):
   total mass is summed once with ``math.fsum`` (the masses never change), and
   sum m T* with numpy's pairwise sum over the cell-ordered arrays, whose order
   depends on the positions only, so P does not depend on the thread count and
-  a resumed run repeats it bit for bit (``math.fsum`` there cost 1.3 ms a step
-  at 4e4 particles, an eighth of the step). It is the FiPy reference's
+  a resumed run repeats it bit for bit (the two ``math.fsum`` calls of each
+  evaluation cost 2.5 ms of a 19 ms step at 4e4 particles, 2 threads, under
+  cProfile). It is the FiPy reference's
   ``thermodynamic_pressure`` (``references.solver``) for particles;
 * the equation of state measures each particle's compression against its own
   rest density, p_a = c0^2 (rho_a - rho*_a) + p_b, so p carries only the
