@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from numba import njit
 
 SUPPORT = 2.0
@@ -43,6 +45,14 @@ def w(r2, h):
 def dw_over_r(r2, h):
     """(dW/dr) / r from the squared distance r2 (<= 0; zero outside r = 2h); inlined, the unused W is not computed."""
     return w_and_dw_over_r(r2, h)[1]
+
+
+def lattice_volume(dx: float, h: float) -> float:
+    """V_lat = 1 / sum_b W(r_ab, h) over a square lattice of spacing dx (every lattice particle's kernel sum)."""
+    m = math.ceil(SUPPORT * h / dx)
+    i, j = np.meshgrid(np.arange(-m, m + 1), np.arange(-m, m + 1))
+    r2 = ((i * i + j * j) * (dx * dx)).ravel()
+    return 1.0 / math.fsum(w(float(r), h) for r in r2)
 
 
 def _kernel_sum_term():

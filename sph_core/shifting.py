@@ -38,6 +38,17 @@ flux). Without it (Ra 1e5, 50 per side, t = 30): nu_hot 4.484 instead of
 4.203 (4.522, de Vahl Davis), the energy imbalance |nu_hot - nu_cold| /
 nu_hot 9e-5 instead of 1.9 %, nu_mid 4.536; Ra 1e4, 40 per side: nu_hot
 2.238 (2.245), imbalance 2e-4.
+Where the rest volume follows temperature (:mod:`.effects.variable_density`) the
+reference W(dx) of the tensile term is taken at the pair's rest spacing,
+W(dx (V*_ab / V_lat)^(1/2), h_ab) with V*_ab the mean of the two rest volumes
+(a dummy's is V_lat), so that a regular arrangement at the local spacing gets
+the lattice's weight 1 + R. With the lattice's W(dx) the cold particles of an
+epsilon = 0.6 cavity (rest spacing 0.63 dx, h at its floor) weighed 1 + 2.0
+against their neighbours and 1 + 0.24 against the dummies, and the first row
+on the cold wall was pushed along it: at Ra 1e5, 50 per side, its speed grew
+from t = 3.5 to 1 U_b (the flow's peak is 0.3) and the density monitor
+tripped at t = 5.2; with the reference at the rest spacing it runs with the
+density error under 0.6 %.
 R and n are Monaghan's (2000) tensile-correction constants that Sun et al. use;
 the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out.
 """
@@ -114,8 +125,15 @@ g11 += dv * gsy
     pairs = {"fluid": pair, "walls": pair}
     if cfg.variable_density:
         # the rest-volume fraction sum_b V*_b W_ab is what is uniform: a fluid neighbour counts with its
-        # rest volume m_b / rho*_b (in units of V_lat), a dummy with V_lat
-        pairs["fluid"] = pair.replace("c0x += sw", "sw *= s_m[b] / (s_rho_rest[b] * prm_v_lat)\nc0x += sw")
+        # rest volume m_b / rho*_b (in units of V_lat), a dummy with V_lat; the tensile term's reference
+        # W(dx) is taken at the pair's rest spacing dx (V*_ab / V_lat)^(1/2) (module docstring)
+        ref = {"fluid": "vr = 0.5 * (d_m / d_rho_rest + s_m[b] / s_rho_rest[b]) / prm_v_lat\n",
+               "walls": "vr = 0.5 * (d_m / (d_rho_rest * prm_v_lat) + 1.0)\n"}
+        for kind in pairs:
+            pairs[kind] = pair.replace("sw = shift_weight(wab, prm_inv_w_dx)",
+                                       ref[kind] + "sw = shift_weight(wab, 1.0 / w(prm_dx2 * vr, hab))")
+        pairs["fluid"] = pairs["fluid"].replace("c0x += sw", "sw *= s_m[b] / (s_rho_rest[b] * prm_v_lat)\nc0x += sw")
     return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, rho",
                  acc={k: "0.0" for k in acc}, pair=pairs, finish=finish,
-                 imports={"sph_core.shifting": "shift_weight"}, wab=True)]
+                 imports={"sph_core.shifting": "shift_weight", **({"sph_core.kernel": "w"} if cfg.variable_density else {})},
+                 wab=True)]

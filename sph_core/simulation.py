@@ -42,8 +42,8 @@ from .effects.properties import Properties
 from .effects.variable_density import RestState
 from .effects.walls import ghost_rules, thermal_condition
 from .geometry import build_layout
-from .initial import initial_pressure, initial_temperature, initial_velocity, masses_for_density
-from .kernel import SUPPORT, w
+from .initial import buoyant_pressure, initial_pressure, initial_temperature, initial_velocity, masses_for_density
+from .kernel import SUPPORT, lattice_volume, w
 from .neighbours import CellGrid, NeighbourLists, inverse_periods, sort_by_cell, wrap_into_box
 from .parameters import derive
 from .probe import mls_fit
@@ -89,7 +89,7 @@ class Simulation:
         self.fluid = self._build_fluid(lay, eff)
         self.walls = self._build_walls(lay, eff) if cfg.walls else None
         self.prm = SimpleNamespace(eta=P.eta, delta_hc0=P.delta_hc0, inv_w_dx=1.0 / w(P.dx * P.dx, P.h),
-                                   p_b=P.p_b, rho0=P.rho0, c0=P.c0, v_lat=P.dx * P.dx)
+                                   p_b=P.p_b, rho0=P.rho0, c0=P.c0, v_lat=P.dx * P.dx, dx2=P.dx * P.dx)
         # room for twice the neighbours of a square lattice (rows grow if ever short)
         n, capacity = self.fluid.n, int(2.0 * math.pi * (SUPPORT * P.h / P.dx) ** 2) + 8
         self.fluid_nbrs = NeighbourLists(n, capacity)
@@ -120,6 +120,9 @@ class Simulation:
         self.rest_state = RestState(self) if cfg.variable_density else None
         self.properties = Properties(self) if cfg.variable_properties else None
         self.evaluate()
+        if cfg.variable_density and (scene["initial"]["temperature_profile"] != "uniform"
+                                     or scene["initial"]["kind"] == "hydrostatic"):
+            self._rest_masses()
 
     # -- set-up -----------------------------------------------------------
     def _build_fluid(self, lay, eff) -> Fluid:
@@ -146,7 +149,7 @@ class Simulation:
         if cfg.variable_properties:
             f.eta = np.full(n, P.eta)
         if cfg.thermal:
-            f.T = initial_temperature(self.scene, n)
+            f.T = initial_temperature(self.scene, f.x, f.y)
             f.k = np.full(n, P.k)
             f.dT = np.zeros(n)
             if lay.wall_x.size:
@@ -256,19 +259,58 @@ class Simulation:
             values = [override.get(a, v) for a, v in zip(args, values)]
         fn(*values)
 
+    def _buoyant_rho_b(self, P_th: float | None):
+        """rho b . g_hat as a function of theta: -rho0 theta (Boussinesq), rho0 (P / T* - 1) / (2 epsilon)
+        (non-Boussinesq, rho = rho* = rho0 P / T*; :mod:`.effects.buoyancy`)."""
+        rho0, eps = self.params.rho0, self.params.epsilon
+        if eps is None:
+            return lambda theta: -rho0 * theta
+        return lambda theta: rho0 * (P_th / (1.0 + 2.0 * eps * theta) - 1.0) / (2.0 * eps)
+
     def _initial_density(self, scene):
         """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""
         f, P = self.fluid, self.params
         kernel_sum = np.empty(f.n)
         self._call("initial", f_m=np.ones(f.n), f_rho=kernel_sum)
-        p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g) if self.moving else np.zeros(f.n)
+        if not self.moving:
+            p0 = np.zeros(f.n)
+        elif scene["initial"]["kind"] == "hydrostatic" and P.gravity is not None:
+            p0 = buoyant_pressure(scene, f.x, f.y, P.gravity, self._buoyant_rho_b(1.0))
+        else:
+            p0 = initial_pressure(scene, f.x, f.y, P.c0, P.g)
         rho_target = P.rho0 + p0 / (P.c0 * P.c0)
         f.m = masses_for_density(rho_target, kernel_sum)
         f.rho = rho_target.copy()
         f.vol = f.m / f.rho
-        self.lattice_volume = 1.0 / float(np.median(kernel_sum))
+        self.lattice_volume = lattice_volume(P.dx, P.h)
         self.initial_mass = float(np.sum(f.m))
         self.prm.v_lat = self.lattice_volume
+
+    def _rest_masses(self, tolerance: float = 1e-10, max_iterations: int = 100) -> None:
+        """Masses that put a non-Boussinesq start at its rest density (a stratified or hydrostatic start).
+
+        rho_a = m_a S_a + D_a in the summation density (S_a = sum_f W_af, D_a = V_lat sum_d rho*_d W_ad:
+        :mod:`.effects.continuity`), so m_a = (rho*_a + p_a / c0^2 - D_a) / S_a puts each particle at its
+        rest density plus the buoyant hydrostatic pressure (``initial.kind = "hydrostatic"``). P, and with
+        it rho* and the dummies' rest density, follows the masses, so the update is repeated until the
+        masses change by less than ``tolerance`` (relative; each pass removes about 70 % of the
+        remaining change: 20 passes from the lattice's masses at epsilon = 0.6)."""
+        f, P = self.fluid, self.params
+        hydrostatic = self.scene["initial"]["kind"] == "hydrostatic"
+        dummies = np.empty(f.n)
+        for _ in range(max_iterations):
+            self._call("density", f_m=np.zeros(f.n), f_rho=dummies)
+            fluid_sum = (f.rho - dummies) / f.m
+            p = (buoyant_pressure(self.scene, f.x, f.y, P.gravity, self._buoyant_rho_b(self.p_th_ratio))
+                 if hydrostatic else 0.0)
+            m = (f.rho_rest + p / (P.c0 * P.c0) - dummies) / fluid_sum
+            change = float(np.max(np.abs(m / f.m - 1.0)))
+            f.m = m
+            self.rest_state.mass = math.fsum(f.m)
+            self.evaluate()
+            if change < tolerance:
+                break
+        self.initial_mass = float(np.sum(f.m))
 
     # -- one force evaluation ------------------------------------------------
     def evaluate(self, dt: float = 0.0) -> None:
@@ -347,6 +389,8 @@ class Simulation:
         """The fraction of the way the fixed walls' temperatures have come from ``initial.temperature``
         (``run.wall_ramp``: a linear rise over that time; 1 once it is over, or without one)."""
         ramp = self.scene["run"]["wall_ramp"]
+        if self.scene["initial"]["temperature_profile"] != "uniform":
+            return 1.0                                 # the walls start at their temperatures
         return 1.0 if ramp <= 0.0 or self.t >= ramp else self.t / ramp
 
     def held_temperature(self) -> np.ndarray:

@@ -107,6 +107,11 @@ INITIAL_SECTION = {
         choices=("rest", "taylor_green", "hydrostatic"),
     ),
     "temperature": Field("float", 0.0, "initial uniform temperature theta"),
+    "temperature_profile": Field(
+        "str", "uniform", "initial temperature field: initial.temperature everywhere, or the steady conduction "
+        "profile between the scene's one pair of opposite fixed-temperature walls (sph_core.initial)",
+        choices=("uniform", "conduction"),
+    ),
     "U": Field("float", 1.0, "velocity amplitude of the initial field", minimum=0.0),
 }
 
@@ -129,7 +134,7 @@ RUN_SECTION = {
     "max_mach": Field("float", 0.3, "monitor: largest rms Mach number allowed", minimum=0.0, exclusive_minimum=True),
     "wall_ramp": Field("float", 0.0, "time over which the fixed wall temperatures rise linearly from "
                        "initial.temperature to their values, a gentle start that leaves the steady state as it is "
-                       "(0: at once)", minimum=0.0),
+                       "(0: at once; none from a conduction profile, whose walls start at their values)", minimum=0.0),
     "min_dt_fraction": Field("float", 1e-3, "monitor: smallest time step allowed, as a fraction of the first",
                              minimum=0.0, maximum=1.0),
 }

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from sph_core import diagnostics
 from sph_core.integrator import kick_drift_kick
@@ -164,3 +165,93 @@ def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
     kept = sum(diagnostics.wall_heat(sim).values())
     assert abs(kept - rate) <= 1e-12 * sum(abs(v) for v in diagnostics.wall_heat(sim).values())
     assert abs(sum(diagnostics.wall_heat_now(sim).values()) - rate) > 1e-9
+
+
+STRATIFIED = ("domain.left.thermal='adiabatic'", "domain.right.thermal='adiabatic'",
+              "domain.bottom.thermal='fixed'", "domain.bottom.temperature=-0.5",
+              "domain.top.thermal='fixed'", "domain.top.temperature=0.5",
+              "initial.temperature_profile='conduction'", "initial.kind='hydrostatic'")
+"""The cavity heated from above (hot top, cold bottom, adiabatic sides) from its conduction state: a
+stable stratification along gravity, whose exact solution is rest."""
+
+
+def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
+    """From the conduction state theta = y - 1/2 at epsilon = 0.6 (T* from 0.4 to 1.6) each particle starts at
+    its rest density plus the pressure that balances its buoyancy: dp/ds = rho* b . g_hat with depth s = 1 - y,
+    rho* = rho0 P / T*, b . g_hat = (1 - T*/P) / (2 epsilon), whose integral for T* linear in y is
+    p(y) = rho0 / (2 epsilon) [P ln(T*(1) / T*(y)) / (2 epsilon) - (1 - y)] (up to a constant). P is the
+    mass-weighted mean T* (the masses follow rho*: heavier where it is cold), the walls start at their
+    temperatures (no ramp from a conduction start)."""
+    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", "run.wall_ramp=5", resolution=16)
+    f, P = sim.fluid, sim.params
+    assert np.max(np.abs(f.T - (f.y - 0.5))) < 1e-12                    # the linear conduction profile
+    Ts = 1.0 + 2.0 * EPS * f.T
+    P_th = sim.p_th_ratio
+    assert abs(P_th - math.fsum(f.m * Ts) / math.fsum(f.m)) < 1e-13
+    assert np.max(np.abs(f.rho_rest - P.rho0 * P_th / Ts)) < 1e-13
+    p_exact = P.rho0 / (2 * EPS) * (P_th * np.log(1.6 / Ts) / (2 * EPS) - (1.0 - f.y))
+    gauge = P.c0 ** 2 * (f.rho - f.rho_rest) - p_exact
+    assert np.ptp(gauge) < 1e-7 * np.ptp(p_exact)                       # rho = rho* + p / c0^2, converged masses
+    assert np.max(np.abs(f.p - P.c0 ** 2 * (f.rho - f.rho_rest))) < 1e-12
+    # beyond a kernel support of every wall, and where every neighbour's h is the lattice's (its floor; where
+    # p > 0 the rest volume m / rho* and with it h exceed it slightly), the kernel sum is the lattice's
+    # 1 / V_lat, so each mass is its site's volume at that density: m_a = V_lat (rho*_a + p_a / c0^2)
+    support = 2.0 * np.max(f.h)
+    near = np.hypot(f.x[:, None] - f.x[None, :], f.y[:, None] - f.y[None, :]) < support
+    at_floor = ~np.any(near & (f.h[None, :] != P.h), axis=1)
+    inner = (np.minimum(f.x, 1.0 - f.x) > support) & (np.minimum(f.y, 1.0 - f.y) > support) & at_floor
+    assert inner.sum() >= 8
+    m_site = sim.lattice_volume * (f.rho_rest + f.p / P.c0 ** 2)
+    assert np.max(np.abs(f.m[inner] / m_site[inner] - 1.0)) < 1e-9
+    assert np.max(f.m) > 2.5 * np.min(f.m)
+    assert sim.wall_ramp() == 1.0
+    held = sim.held_temperature()
+    assert np.nanmax(np.abs(np.abs(held) - 0.5)) == 0.0
+
+
+def test_a_boussinesq_stratified_start_has_its_hydrostatic_pressure():
+    """The same start in the Boussinesq cavity: rho0 + p / c0^2 with dp/dy = rho0 theta, p = rho0 (y^2 - y) / 2."""
+    sim = Simulation(scene("cavity_boussinesq", "resolution=16", *STRATIFIED))
+    f, P = sim.fluid, sim.params
+    assert np.max(np.abs(f.T - (f.y - 0.5))) < 1e-12
+    p_exact = P.rho0 * (f.y ** 2 - f.y) / 2.0
+    gauge = P.c0 ** 2 * (f.rho - P.rho0) - p_exact
+    assert np.ptp(gauge) < 1e-9 * np.ptp(p_exact)
+
+
+def test_the_conduction_profile_carries_a_uniform_flux_with_sutherland_conductivity():
+    """With k(T) from Sutherland's law the conduction profile is not linear: k(theta) dtheta/dzeta is the same
+    across the gap (checked by finite differences), and theta meets the
+    wall temperatures."""
+    from sph_core.initial import conduction_profile
+    from sphv_common.properties import PropertyLaw
+    sc = scene("cavity_nonboussinesq", "fluid.epsilon=0.6", "fluid.properties='sutherland'",
+               "initial.temperature_profile='conduction'")
+    axis, profile = conduction_profile(sc)
+    assert axis == 0
+    z = np.linspace(0.0, 1.0, 2001)
+    theta = profile(z)
+    assert abs(theta[0] - 0.5) < 1e-12 and abs(theta[-1] + 0.5) < 1e-12
+    k = PropertyLaw("sutherland", T0=sc["fluid"]["T0"]).k(1.0 + 1.2 * theta)
+    flux = -0.5 * (k[1:] + k[:-1]) * np.diff(theta) / np.diff(z)
+    # the profile interpolates a 2000-interval table linearly: its slope between nodes is off by O(1/2000)
+    assert np.ptp(flux) < 1e-3 * np.mean(flux)
+    assert np.ptp(np.diff(theta)) > 0.2 * abs(np.mean(np.diff(theta)))   # and visibly not linear
+
+
+@pytest.mark.xfail(strict=True, reason="issue #9 must-show 4 not met: the resting stratified gas at epsilon = 0.6 "
+                   "does not stay at rest with the cavity's numerics (the conservative pressure gradient: at 20 per "
+                   "side the largest speed passes 0.03 U_b by t = 2 and the run diverges by t = 15; at 40 per side "
+                   "0.018 U_b at t = 20); numerics.pressure_gradient = 'corrected' holds 3.1e-3 (20 per side) and "
+                   "3.5e-4 U_b (40 per side) at t = 20, but with it the epsilon = 0.6 cavity at Ra 1e5 stops on "
+                   "the density monitor at t = 4.8 (50 per side)")
+def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
+    """Must-show 4: max |u| <= 1e-3 U_b after 20 buoyant time units from the stratified start."""
+    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", resolution=20)
+    f = sim.fluid
+    while sim.t < 20.0:
+        kick_drift_kick(sim, stable_dt(sim))
+        speed = float(np.sqrt(np.max(f.u * f.u + f.v * f.v)))
+        if not speed <= 1e-3:
+            break
+    assert speed <= 1e-3, f"largest speed {speed:.3g} U_b at t = {sim.t:.3g}"

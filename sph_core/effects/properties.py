@@ -27,16 +27,20 @@ from sphv_common.properties import PropertyLaw
 from .variable_density import RestState, absolute_temperature
 
 
+def scene_law(fluid: dict, epsilon: float) -> PropertyLaw:
+    """The scene's property law over its temperature range T0 (1 -+ epsilon) (``fluid`` its section)."""
+    T0 = fluid["T0"]
+    return PropertyLaw(fluid["properties"], T0=T0, p0=fluid["p0"],
+                       t_range=(T0 * (1.0 - epsilon), T0 * (1.0 + epsilon)))
+
+
 class Properties:
     """The property update of one evaluation: ``eta`` and ``k`` of the fluid and of the dummies."""
 
     def __init__(self, sim):
-        fluid = sim.scene["fluid"]
         P = sim.params
         self.epsilon, self.eta0, self.k0 = P.epsilon, P.eta, P.k
-        T0 = fluid["T0"]
-        self.law = PropertyLaw(fluid["properties"], T0=T0, p0=fluid["p0"],
-                               t_range=(T0 * (1.0 - P.epsilon), T0 * (1.0 + P.epsilon)))
+        self.law = scene_law(sim.scene["fluid"], P.epsilon)
 
     def _set(self, view, theta) -> None:
         Ts = absolute_temperature(theta, self.epsilon)

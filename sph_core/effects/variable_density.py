@@ -11,7 +11,9 @@ absolute temperature over T0 is T*_a = 1 + 2 epsilon theta_a):
 
 * the closed cavity's fixed volume V ties the particles together: the rest
   volumes fill it, sum_a m_a / rho*_a = V, and with the total mass M = rho0 V
-  (the masses are set for rho0 at t = 0) that gives
+  (the masses are set for rho0 at t = 0 from a uniform start, and for each
+  particle's rest density on the lattice from a stratified or hydrostatic one:
+  ``Simulation._rest_masses``) that gives
 
       P = sum_a m_a T*_a / sum_a m_a,
 
