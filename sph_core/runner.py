@@ -106,9 +106,26 @@ def _next_event(every: float, t: float) -> float:
     return math.inf if every <= 0 else (math.floor(t / every + 1e-9) + 1) * every
 
 
+def trajectory_hash(scene: dict) -> str:
+    """The scene's hash without ``run.t_end``: runs that differ only in their end follow one trajectory."""
+    return scene_hash({**scene, "run": {k: v for k, v in scene["run"].items() if k != "t_end"}})
+
+
+def _resumable(meta: dict, shash: str, scene: dict) -> bool:
+    """Whether a checkpoint continues this run: the same scene, or the same trajectory stopped before
+    this run's end (a run extended to a later ``run.t_end``; its steps land on the same checkpoint times,
+    so where the earlier end was one of them the extended run equals one made in a single go)."""
+    if meta["scene_hash"] == shash:
+        return True
+    return meta.get("trajectory_hash") == trajectory_hash(scene) and meta["t"] < scene["run"]["t_end"]
+
+
 def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
         progress: bool = False, resume: bool = True) -> RunOutcome:
-    """Advance ``scene`` to ``run.t_end``; write snapshots and checkpoints to ``out_dir``."""
+    """Advance ``scene`` to ``run.t_end``; write snapshots and checkpoints to ``out_dir``.
+
+    With ``resume`` a checkpoint in ``out_dir`` of the same scene, or of the same scene with an earlier
+    ``run.t_end`` (:func:`_resumable`), is continued from."""
     shash = scene_hash(scene)
     out = Path(out_dir) if out_dir is not None else None
     runc = scene["run"]
@@ -128,7 +145,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     resumed_from = None
     if out is not None and resume:
         found = read_checkpoint(out)
-        if found is not None and found[1]["scene_hash"] == shash:
+        if found is not None and _resumable(found[1], shash, scene):
             _restore(sim, *found)
             snapshots = found[1]["snapshots"]
             resumed_from = sim.t
@@ -149,10 +166,12 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
         pass   # the last good checkpoint stays; the failing state is not written over it
     elif out is not None and stop.signum is not None:
         # no snapshot: the resumed run then writes exactly the snapshots an uninterrupted one does
-        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots)
+        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots,
+                         trajectory_hash=trajectory_hash(scene))
     elif out is not None:
         write_snapshot(out, snapshots, sim.t, fields)
-        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots + 1)
+        write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots + 1,
+                         trajectory_hash=trajectory_hash(scene))
     steps = sim.step_count - steps0
     result = {
         "solver": "sph",
@@ -226,7 +245,8 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
             next_out = _next_event(runc["output_every"], sim.t)
         if sim.t >= next_ckpt * (1 - 1e-12):
             if out is not None:
-                write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots)
+                write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots,
+                                 trajectory_hash=trajectory_hash(sim.scene))
             next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
         if bar is not None:
             bar[0].update(bar[1], completed=sim.t)

@@ -68,3 +68,25 @@ def test_averaged_cavity_metrics_survive_a_resume(tmp_path):
     again = diagnostics.cavity(restored, averaged=True)
     for key in ("average", "u_profile", "v_profile", "T_profile", "hot_rows_heat", "wall_heat", "midplane_heat"):
         assert again[key] == done[key], key
+
+
+def test_a_run_extended_to_a_later_end_equals_one_made_in_a_single_go(tmp_path):
+    """``sphv run`` again with a later run.t_end continues from the earlier run's last checkpoint (it ended on a
+    checkpoint time, so its steps are the single run's), and ends on the same state, history included."""
+    from sph_core import run
+
+    base = ("cavity_boussinesq", "resolution=10", "run.diagnostics_every=0.25", "run.checkpoint_every=0.5")
+    first = run(scene(*base, "run.t_end=1.0"), out_dir=tmp_path / "a", threads=1)
+    assert first.result["status"] == "ok"
+    extended = run(scene(*base, "run.t_end=2.0"), out_dir=tmp_path / "a", threads=1)
+    single = run(scene(*base, "run.t_end=2.0"), out_dir=tmp_path / "b", threads=1)
+    assert extended.result["resumed_from_t"] == 1.0 and single.result["resumed_from_t"] is None
+    assert extended.result["steps"] == single.result["steps"]
+    for name, values in single.fields.items():
+        assert np.array_equal(values, extended.fields[name]), name
+    assert extended.result["history"] == single.result["history"]
+    # a checkpoint of another trajectory, or one already past this run's end, is not resumed from
+    other = run(scene(*base, "run.t_end=2.0", "fluid.Ra=2e4"), out_dir=tmp_path / "a", threads=1)
+    assert other.result["resumed_from_t"] is None
+    shorter = run(scene(*base, "run.t_end=1.5", "fluid.Ra=2e4"), out_dir=tmp_path / "a", threads=1)
+    assert shorter.result["resumed_from_t"] is None
