@@ -39,7 +39,7 @@ from .effects import buoyancy
 from .effects.body_force import uniform_body_force
 from .effects.pressure import equation_of_state, equation_of_state_rest
 from .effects.properties import Properties
-from .effects.variable_density import RestState
+from .effects.variable_density import RestState, pressure_work
 from .effects.walls import ghost_rules, thermal_condition
 from .geometry import build_layout
 from .initial import buoyant_pressure, initial_pressure, initial_temperature, initial_velocity, masses_for_density
@@ -353,6 +353,8 @@ class Simulation:
         if self.walls is not None:
             self.wall_condition(ghosts=not early_ghosts)
         self.rates()
+        if self.rest_state is not None and self.thermal:
+            self.dP_dt = pressure_work(f, P.epsilon, self.p_th_ratio, self.rest_state.mass)
         if self.measure_heat and "wall_heat" in self.passes:
             from . import diagnostics
             self.heat_at_evaluation = (diagnostics.wall_heat_now(self), diagnostics.dummy_heat_now(self).copy())

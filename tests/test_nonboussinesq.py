@@ -109,13 +109,30 @@ def test_properties_follow_sutherland_and_the_walls_take_their_own():
 
 
 def test_the_wall_heat_closes_the_energy_balance_with_variable_properties():
-    """d/dt sum m c_p T = sum of the wall sides' Q_s to round-off: the fluid-fluid pair flux stays
-    antisymmetric with per-particle k, h and volumes."""
+    """A closed gas heats at constant volume: d/dt sum m c_v T = Q, the sum of the wall sides' heats, so
+    sum m dtheta/dt = gamma Q to round-off (c_p = 1 in these units; the fluid-fluid pair flux stays
+    antisymmetric with per-particle k, h and volumes, and the pressure work dp_th/dt adds (gamma - 1) Q);
+    the work is shared as T*_a: each particle's part over its T* is one number."""
+    from sph_core.effects.variable_density import GAMMA
     sim = _cavity("fluid.properties='sutherland'")
     f = _warm(sim)
     q = diagnostics.wall_heat(sim)
+    Q = sum(q.values())
     rate = float(np.sum(f.m * f.dT))
-    assert abs(rate - sum(q.values())) <= 1e-12 * sum(abs(v) for v in q.values())
+    assert abs(rate - GAMMA * Q) <= 1e-12 * sum(abs(v) for v in q.values())
+    assert abs(sim.dP_dt - 2.0 * EPS * GAMMA * Q / math.fsum(f.m)) <= 1e-12 * abs(sim.dP_dt)
+    conduction = f.dT.copy()
+    sim.rates()                                      # the conduction pass alone, without the pressure work
+    work = (conduction - f.dT) / (1.0 + 2.0 * EPS * f.T)
+    assert np.ptp(work) <= 1e-9 * np.max(np.abs(work))
+    assert abs(work[0] - (GAMMA - 1.0) / (2.0 * EPS * GAMMA) * sim.dP_dt / sim.p_th_ratio) <= 1e-9 * abs(work[0])
+
+
+def test_the_ratio_of_specific_heats_is_the_references():
+    """One gamma for both solvers' energy equations."""
+    from references.solver import GAMMA as FV_GAMMA
+    from sph_core.effects.variable_density import GAMMA
+    assert GAMMA == FV_GAMMA
 
 
 def test_the_dummies_continue_the_rest_density_through_the_walls():
@@ -152,8 +169,10 @@ def test_the_wall_ramp_starts_at_rest_density_and_reaches_the_wall_temperatures(
 
 def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
     """A step that ends at a diagnostics time keeps the wall heats of its own force evaluation: their sum
-    is sum m dT of that evaluation (the energy equation's rate) to round-off. Taken after the step, with
-    the particles kicked and shifted, the same pairs give another number (diagnostics.wall_heat)."""
+    is sum m dT of that evaluation (the energy equation's rate, which with the pressure work is gamma times
+    the wall heat) to round-off. Taken after the step, with the particles kicked and shifted, the same pairs
+    give another number (diagnostics.wall_heat)."""
+    from sph_core.effects.variable_density import GAMMA
     sim = _cavity("fluid.properties='sutherland'")
     _warm(sim)
     for _ in range(5):
@@ -161,7 +180,7 @@ def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
     sim.measure_heat = True
     kick_drift_kick(sim, stable_dt(sim))
     f = sim.fluid
-    rate = float(np.sum(f.m * f.dT))
+    rate = float(np.sum(f.m * f.dT)) / GAMMA
     kept = sum(diagnostics.wall_heat(sim).values())
     assert abs(kept - rate) <= 1e-12 * sum(abs(v) for v in diagnostics.wall_heat(sim).values())
     assert abs(sum(diagnostics.wall_heat_now(sim).values()) - rate) > 1e-9

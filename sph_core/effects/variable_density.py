@@ -25,6 +25,8 @@ absolute temperature over T0 is T*_a = 1 + 2 epsilon theta_a):
   evaluation cost 2.5 ms of a 19 ms step at 4e4 particles, 2 threads, under
   cProfile). It is the FiPy reference's
   ``thermodynamic_pressure`` (``references.solver``) for particles;
+* the energy equation carries the pressure work dp_th/dt of the closed gas
+  (:func:`pressure_work`; zero at a steady state);
 * the equation of state measures each particle's compression against its own
   rest density, p_a = c0^2 (rho_a - rho*_a) + p_b, so p carries only the
   dynamic pressure (:func:`..effects.pressure.equation_of_state_rest`);
@@ -80,6 +82,32 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+
+GAMMA = 1.4
+"""Ratio of specific heats of the ideal gas (air; Le Quere et al. 2005), the FiPy reference's
+``references.solver.GAMMA`` (tests/test_nonboussinesq.py checks that they agree)."""
+
+
+def pressure_work(f, epsilon: float, P: float, mass: float) -> float:
+    """Add the dp_th/dt term of the low-Mach energy equation to each particle's dT; return dP/dt.
+
+    rho c_p DT/Dt = div(k grad T) + dp_th/dt, in theta and the units of the conduction pass
+    (:mod:`.conduction`, c_p = 1, p_th / (rho0 c_p T0) = P (gamma - 1) / gamma):
+
+        m_a dtheta_a/dt = q_a + (m_a / rho*_a) rho0 G dP/dt,   G = (gamma - 1) / (2 epsilon gamma),
+
+    the FiPy reference's ``references.equations.energy`` for particles, with rho0 / rho*_a = T*_a / P.
+    Summing m_a dT*_a/dt = 2 epsilon m_a dtheta_a/dt over the particles, with P = sum m T* / M and
+    sum m T* / P = M, closes it: dP/dt = 2 epsilon gamma sum_a q_a / M, where sum_a q_a is the heat through
+    the walls (the fluid pairs cancel). The cavity's heat content then changes as d/dt sum m c_v T = Q:
+    the closed gas heats at constant volume. Zero at a steady state; as epsilon -> 0 the added term tends
+    to (gamma - 1) Q / M, the mean heating of a closed gas, not Boussinesq's c_p one.
+    """
+    dP_dt = 2.0 * epsilon * GAMMA * float(np.sum(f.m * f.dT)) / mass
+    G = (GAMMA - 1.0) / (2.0 * epsilon * GAMMA)
+    f.dT += (G * dP_dt / P) * absolute_temperature(f.T, epsilon)
+    return dP_dt
 
 
 def thermodynamic_pressure(m: np.ndarray, theta: np.ndarray, epsilon: float, mass: float | None = None) -> float:
