@@ -202,7 +202,9 @@ def test_failed_rename_keeps_the_previous_checkpoint(small_run, tmp_path, monkey
     from sph_core import output
 
     before, meta = read_npz_checked(small_run[0] / "checkpoint.npz")
-    output.write_checkpoint(tmp_path, before, meta["t"], meta["steps"], meta["scene_hash"], meta["snapshots"])
+    counters = ("t", "steps", "scene_hash", "snapshots")
+    output.write_checkpoint(tmp_path, before, *(meta[k] for k in counters),
+                            **{k: v for k, v in meta.items() if k not in counters})
     monkeypatch.setattr("sphv_common.atomic.os.replace", _enospc)
     changed = {k: v + 1.0 if v.dtype.kind == "f" else v for k, v in before.items()}
     with pytest.raises(OSError, match="No space left"):
