@@ -47,8 +47,10 @@ epsilon = 0.6 cavity (rest spacing 0.63 dx, h at its floor) weighed 1 + 2.0
 against their neighbours and 1 + 0.24 against the dummies, and the first row
 on the cold wall was pushed along it: at Ra 1e5, 50 per side, its speed grew
 from t = 3.5 to 1 U_b (the flow's peak is 0.3) and the density monitor
-tripped at t = 5.2; with the reference at the rest spacing it runs with the
-density error under 0.6 %.
+tripped at t = 5.2; with the reference at the rest spacing the same run goes
+on to t = 15.3 before the monitor stops it (the cold wall's first row is
+still the weak point), and at Ra 1e4 p_th_ratio at epsilon 0.6 moved from
++0.31 % to +0.21 % of the FiPy reference's (README).
 R and n are Monaghan's (2000) tensile-correction constants that Sun et al. use;
 the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out.
 """
