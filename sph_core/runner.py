@@ -111,13 +111,14 @@ def trajectory_hash(scene: dict) -> str:
     return scene_hash({**scene, "run": {k: v for k, v in scene["run"].items() if k != "t_end"}})
 
 
-def _resumable(meta: dict, shash: str, scene: dict) -> bool:
-    """Whether a checkpoint continues this run: the same scene, or the same trajectory stopped before
-    this run's end (a run extended to a later ``run.t_end``; its steps land on the same checkpoint times,
-    so where the earlier end was one of them the extended run equals one made in a single go)."""
-    if meta["scene_hash"] == shash:
+def _resumable(meta: dict, hashes: tuple[str, str], t_end: float) -> bool:
+    """Whether a checkpoint continues this run (``hashes``: its scene and trajectory hashes): the same
+    scene, or the same trajectory stopped before this run's end (a run extended to a later ``run.t_end``;
+    its steps land on the same checkpoint times, so where the earlier end was one of them the extended run
+    equals one made in a single go)."""
+    if meta["scene_hash"] == hashes[0]:
         return True
-    return meta.get("trajectory_hash") == trajectory_hash(scene) and meta["t"] < scene["run"]["t_end"]
+    return meta.get("trajectory_hash") == hashes[1] and meta["t"] < t_end
 
 
 def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = None,
@@ -126,7 +127,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
 
     With ``resume`` a checkpoint in ``out_dir`` of the same scene, or of the same scene with an earlier
     ``run.t_end`` (:func:`_resumable`), is continued from."""
-    shash = scene_hash(scene)
+    shash, thash = scene_hash(scene), trajectory_hash(scene)
     out = Path(out_dir) if out_dir is not None else None
     runc = scene["run"]
     t_end = runc["t_end"]
@@ -145,7 +146,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     resumed_from = None
     if out is not None and resume:
         found = read_checkpoint(out)
-        if found is not None and _resumable(found[1], shash, scene):
+        if found is not None and _resumable(found[1], (shash, thash), t_end):
             _restore(sim, *found)
             snapshots = found[1]["snapshots"]
             resumed_from = sim.t
@@ -154,7 +155,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     steps0 = sim.step_count
     t_loop = time.perf_counter()
     with StopRequest() as stop:
-        status, snapshots = _step_loop(sim, runc, out, shash, snapshots, bar, stop)
+        status, snapshots = _step_loop(sim, runc, out, (shash, thash), snapshots, bar, stop)
     loop_s = time.perf_counter() - t_loop
     if bar is not None:
         bar[0].stop()
@@ -167,11 +168,11 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     elif out is not None and stop.signum is not None:
         # no snapshot: the resumed run then writes exactly the snapshots an uninterrupted one does
         write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots,
-                         trajectory_hash=trajectory_hash(scene))
+                         trajectory_hash=thash)
     elif out is not None:
         write_snapshot(out, snapshots, sim.t, fields)
         write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots + 1,
-                         trajectory_hash=trajectory_hash(scene))
+                         trajectory_hash=thash)
     steps = sim.step_count - steps0
     result = {
         "solver": "sph",
@@ -201,7 +202,7 @@ def run(scene: dict, out_dir: str | Path | None = None, threads: int | None = No
     return RunOutcome(result=result, fields=fields, sim=sim, signal=stop.signum)
 
 
-def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
+def _step_loop(sim, runc, out, hashes, snapshots, bar, stop) -> tuple[str, int]:
     """Step to ``run.t_end`` or to steady state; (status, snapshots written). Ends early on
     max_steps, a tripped monitor (:mod:`.monitors`) or a stop request."""
     t_end = runc["t_end"]
@@ -245,8 +246,8 @@ def _step_loop(sim, runc, out, shash, snapshots, bar, stop) -> tuple[str, int]:
             next_out = _next_event(runc["output_every"], sim.t)
         if sim.t >= next_ckpt * (1 - 1e-12):
             if out is not None:
-                write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, shash, snapshots,
-                                 trajectory_hash=trajectory_hash(sim.scene))
+                write_checkpoint(out, sim.checkpoint_arrays(), sim.t, sim.step_count, hashes[0], snapshots,
+                                 trajectory_hash=hashes[1])
             next_ckpt = _next_event(runc["checkpoint_every"], sim.t)
         if bar is not None:
             bar[0].update(bar[1], completed=sim.t)

@@ -43,8 +43,10 @@ reference W(dx) of the tensile term is taken at the pair's rest spacing,
 W(dx (V*_ab / V_lat)^(1/2), h_ab) with V*_ab the mean of the two rest volumes
 (a dummy's is V_lat), so that a regular arrangement at the local spacing gets
 the lattice's weight 1 + R. With the lattice's W(dx) the cold particles of an
-epsilon = 0.6 cavity (rest spacing 0.63 dx, h at its floor) weighed 1 + 2.0
-against their neighbours and 1 + 0.24 against the dummies, and the first row
+epsilon = 0.6 cavity (T* = 0.4, P = 1: rest spacing 0.63 dx, h at its floor)
+weighed 1 + 2.0 against each other and the first row 1 + 0.71 against the
+nearest dummies, half its spacing plus dx/2 away (1 + 0.20 and 1 + 0.23 with
+the reference at the rest spacing; from :func:`.kernel.w`), and the first row
 on the cold wall was pushed along it: at Ra 1e5, 50 per side, its speed grew
 from t = 3.5 to 1 U_b (the flow's peak is 0.3) and the density monitor
 tripped at t = 5.2; with the reference at the rest spacing the same run goes

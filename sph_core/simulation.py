@@ -259,13 +259,13 @@ class Simulation:
             values = [override.get(a, v) for a, v in zip(args, values)]
         fn(*values)
 
-    def _buoyant_rho_b(self, P_th: float | None):
-        """rho b . g_hat as a function of theta: -rho0 theta (Boussinesq), rho0 (P / T* - 1) / (2 epsilon)
-        (non-Boussinesq, rho = rho* = rho0 P / T*; :mod:`.effects.buoyancy`)."""
+    def _buoyant_rho_b(self, P_th: float):
+        """rho b . g_hat as a function of theta (:func:`.effects.buoyancy.along_gravity`), with rho = rho0
+        (Boussinesq) or the rest density rho0 P / T* (non-Boussinesq)."""
         rho0, eps = self.params.rho0, self.params.epsilon
         if eps is None:
-            return lambda theta: -rho0 * theta
-        return lambda theta: rho0 * (P_th / (1.0 + 2.0 * eps * theta) - 1.0) / (2.0 * eps)
+            return lambda theta: rho0 * buoyancy.along_gravity(theta)
+        return lambda theta: rho0 * P_th / (1.0 + 2.0 * eps * theta) * buoyancy.along_gravity(theta, eps, P_th)
 
     def _initial_density(self, scene):
         """Masses from the target initial density (see :func:`.initial.masses_for_density`)."""

@@ -246,15 +246,14 @@ def test_the_conduction_profile_carries_a_uniform_flux_with_sutherland_conductiv
     from sphv_common.properties import PropertyLaw
     sc = scene("cavity_nonboussinesq", "fluid.epsilon=0.6", "fluid.properties='sutherland'",
                "initial.temperature_profile='conduction'")
-    axis, profile = conduction_profile(sc)
+    axis, profile = conduction_profile(sc, samples=200001)   # a table fine enough that its slope is the profile's
     assert axis == 0
     z = np.linspace(0.0, 1.0, 2001)
     theta = profile(z)
     assert abs(theta[0] - 0.5) < 1e-12 and abs(theta[-1] + 0.5) < 1e-12
     k = PropertyLaw("sutherland", T0=sc["fluid"]["T0"]).k(1.0 + 1.2 * theta)
     flux = -0.5 * (k[1:] + k[:-1]) * np.diff(theta) / np.diff(z)
-    # the profile interpolates a 2000-interval table linearly: its slope between nodes is off by O(1/2000)
-    assert np.ptp(flux) < 1e-3 * np.mean(flux)
+    assert np.ptp(flux) < 1e-4 * np.mean(flux)
     assert np.ptp(np.diff(theta)) > 0.2 * abs(np.mean(np.diff(theta)))   # and visibly not linear
 
 

@@ -36,6 +36,15 @@ def update_exact(fluid, gravity: tuple[float, float], epsilon: float, P: float) 
     tends to the Boussinesq -theta_a g_hat above. The rest density, not the summation density,
     enters: it is the low-Mach density, and carries no acoustic noise.
     """
-    b = (1.0 - (1.0 + 2.0 * epsilon * fluid.T) / P) / (2.0 * epsilon)
+    b = along_gravity(fluid.T, epsilon, P)
     np.multiply(b, gravity[0], out=fluid.bx)
     np.multiply(b, gravity[1], out=fluid.by)
+
+
+def along_gravity(theta, epsilon: float | None = None, P: float = 1.0):
+    """b . g_hat at temperature theta: -theta (Boussinesq, ``epsilon`` None), (1 - T*/P) / (2 epsilon)
+    with T* = 1 + 2 epsilon theta (the exact form of :func:`update_exact`)."""
+    theta = np.asarray(theta)
+    if epsilon is None:
+        return -theta
+    return (1.0 - (1.0 + 2.0 * epsilon * theta) / P) / (2.0 * epsilon)
