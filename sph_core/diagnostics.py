@@ -18,6 +18,7 @@ import numpy as np
 
 from sphv_common.schema import SIDES
 
+from . import monitors
 from .neighbours import NeighbourLists, sort_by_cell
 from .probe import mls_fit
 
@@ -228,7 +229,7 @@ def variable_density(sim) -> dict:
     f = sim.fluid
     counts = sim.fluid_nbrs.cnt[:f.n] + (sim.wall_nbrs.cnt[:f.n] if sim.wall_nbrs is not None else 0)
     return {"p_th_ratio": sim.p_th_ratio,
-            "max_density_error": float(np.max(np.abs(f.rho / f.rho_rest - 1.0))),
+            "max_density_error": float(np.max(monitors.density_error(sim)[0])),
             "neighbours": {"min": int(counts.min()), "mean": float(counts.mean()), "max": int(counts.max())},
             "mass_drift": abs(float(np.sum(f.m)) - sim.initial_mass) / sim.initial_mass}
 

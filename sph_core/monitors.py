@@ -13,6 +13,10 @@ good checkpoint and ends with status ``monitor: ...`` (exit 1 at the command).
 * ``escaped``: no fluid particle beyond a wall;
 * ``dt``: the time step above ``run.min_dt_fraction`` of the first one.
 
+The quantity each monitor watches (:func:`measures`) is recorded in the run's
+history at every diagnostics time, so a report shows how near its limit a run
+came, not only whether it tripped.
+
 Steady state (:func:`steady`): over the last ``run.steady_window`` time units
 the relative change of every monitored total (kinetic energy and the heat of
 each fixed-temperature wall side), from the mean of the window's first half
@@ -28,32 +32,60 @@ def _at(sim, a) -> str:
     return f"at t = {sim.t:.6g}, particle {int(sim.fluid.pid[a])}"
 
 
+def density_error(sim) -> tuple[np.ndarray, str]:
+    """|rho_a / rest_a - 1| of every fluid particle and the name of the rest density (rho0, or rho*)."""
+    f, P = sim.fluid, sim.params
+    rest, name = (P.rho0, "rho0") if f.rho_rest is None else (f.rho_rest, "rho*")
+    return np.abs(f.rho / rest - 1.0), name
+
+
+def rms_mach(sim) -> float:
+    """sqrt(sum m |u|^2 / sum m) / c0 (= sqrt(2 KE / (M c0^2)))."""
+    f = sim.fluid
+    return float(np.sqrt(np.sum(f.m * (f.u * f.u + f.v * f.v)) / np.sum(f.m))) / sim.params.c0
+
+
+def escaped(sim) -> np.ndarray:
+    """Mask of the fluid particles beyond a (non-periodic) wall."""
+    f = sim.fluid
+    lx, ly = sim.layout.size
+    px, py = sim.layout.periodic
+    out = np.zeros(f.n, dtype=bool)
+    if not px:
+        out |= (f.x < 0.0) | (f.x > lx)
+    if not py:
+        out |= (f.y < 0.0) | (f.y > ly)
+    return out
+
+
+def measures(sim, dt: float) -> dict[str, float]:
+    """The monitored quantities of a moving fluid at this time, as the history records them: the largest
+    density error, the rms Mach number, the count of escaped particles and the stable time step ``dt``
+    (the ``dt`` monitor compares it with the first). Empty for a scene without velocities."""
+    if sim.fluid.u is None:
+        return {}
+    return {"max_density_error": float(np.max(density_error(sim)[0])), "rms_mach": rms_mach(sim),
+            "escaped": float(np.count_nonzero(escaped(sim))), "dt": float(dt)}
+
+
 def check(sim, runc: dict, dt: float, dt0: float) -> str | None:
     """The first tripped monitor's line, or None."""
-    f, P = sim.fluid, sim.params
+    f = sim.fluid
     for name, arr in f.arrays().items():
         if arr.dtype.kind == "f" and not np.isfinite(arr).all():
             bad = np.flatnonzero(~np.isfinite(arr.reshape(arr.shape[0], -1)).all(axis=1))[0]
             return f"monitor: nan: {name} is not finite {_at(sim, bad)}"
     if f.u is not None:
-        rest, name = (P.rho0, "rho0") if f.rho_rest is None else (f.rho_rest, "rho*")
-        err = np.abs(f.rho / rest - 1.0)
+        err, name = density_error(sim)
         a = int(np.argmax(err))
         if err[a] > runc["max_density_error"]:
             return (f"monitor: density: |rho/{name} - 1| = {err[a]:.3g} > {runc['max_density_error']:g} "
                     f"(run.max_density_error) {_at(sim, a)}")
-        speed2 = f.u * f.u + f.v * f.v
-        mach = float(np.sqrt(np.sum(f.m * speed2) / np.sum(f.m))) / P.c0
+        mach = rms_mach(sim)
         if mach > runc["max_mach"]:
             return (f"monitor: mach: rms Mach number {mach:.3g} > {runc['max_mach']:g} (run.max_mach) "
-                    f"{_at(sim, int(np.argmax(speed2)))}")
-        lx, ly = sim.layout.size
-        px, py = sim.layout.periodic
-        out = np.zeros(f.n, dtype=bool)
-        if not px:
-            out |= (f.x < 0.0) | (f.x > lx)
-        if not py:
-            out |= (f.y < 0.0) | (f.y > ly)
+                    f"{_at(sim, int(np.argmax(f.u * f.u + f.v * f.v)))}")
+        out = escaped(sim)
         if out.any():
             return f"monitor: escaped: a particle is beyond a wall {_at(sim, int(np.flatnonzero(out)[0]))}"
     if dt < runc["min_dt_fraction"] * dt0:

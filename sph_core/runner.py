@@ -231,7 +231,7 @@ def _step_loop(sim, runc, out, hashes, snapshots, bar, stop) -> tuple[str, int]:
             if tripped:
                 return tripped, snapshots
         if sim.t >= next_diag * (1 - 1e-12):
-            sim.record_history()
+            sim.record_history(stable_dt(sim))
             if runc["average_window"] > 0 and sim.scene["case"] == "cavity":
                 diagnostics.record_probes(sim, runc["average_window"])
             next_diag = _next_event(runc["diagnostics_every"], sim.t)

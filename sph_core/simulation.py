@@ -432,17 +432,21 @@ class Simulation:
         order = np.argsort(self.fluid.pid, kind="stable")
         return {k: v[order] for k, v in self.fluid.arrays().items()}
 
-    def record_history(self) -> None:
-        """Append the diagnostics' totals and wall heats at this time to :attr:`history`."""
-        from . import diagnostics
+    def record_history(self, dt: float) -> None:
+        """Append the diagnostics' totals, the wall heats and the monitored quantities
+        (:func:`.monitors.measures`, with ``dt`` the stable time step now) at this time to :attr:`history`.
+        A key that first appears after the start (a checkpoint written before it was recorded) is
+        padded with NaN at the earlier times, so every list stays as long as ``t``."""
+        from . import diagnostics, monitors
         sample = {"t": self.t, **diagnostics.totals(self)}
         sample.pop("mass")
         if self.rest_state is not None:
             sample["p_th_ratio"] = self.p_th_ratio
-            sample["max_density_error"] = float(np.max(np.abs(self.fluid.rho / self.fluid.rho_rest - 1.0)))
+        sample.update(monitors.measures(self, dt))
         sample.update({f"heat_{side}": q for side, q in diagnostics.wall_heat(self).items() if q != 0.0})
+        earlier = len(self.history.get("t", []))
         for key, value in sample.items():
-            self.history.setdefault(key, []).append(float(value))
+            self.history.setdefault(key, [math.nan] * (earlier if key != "t" else 0)).append(float(value))
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         """Every array the next step reads: the fluid's (in id order) and, as ``walls.NAME``, the
