@@ -114,6 +114,8 @@ class Simulation:
         self._sort_fluid()
         self._check_bindings()
         self._initial_density(scene)
+        if scene["initial"]["jitter"] > 0.0:
+            self._jitter(scene["initial"]["jitter"], scene["initial"]["seed"])
         self.p_th_ratio = None
         self.measure_heat = False          # the runner sets it for a step that ends at a diagnostics time
         self.heat_at_evaluation = None     # (heat per side, heat per dummy) of the last evaluation, if measured
@@ -285,6 +287,19 @@ class Simulation:
         self.lattice_volume = lattice_volume(P.dx, P.h)
         self.initial_mass = float(np.sum(f.m))
         self.prm.v_lat = self.lattice_volume
+
+    def _jitter(self, fraction: float, seed: int) -> None:
+        """Displace each fluid particle by a uniform random amount in [-fraction dx, fraction dx] along each
+        axis (``initial.jitter``), after the masses are set on the lattice, so the start is disordered and
+        its summation density uneven; the draws follow the particle ids (numpy's ``default_rng(seed)``), so
+        the same scene gives the same start. fraction < 0.5 keeps every particle inside the walls (the
+        first row sits dx/2 from them); periodic axes wrap."""
+        f, dx = self.fluid, self.params.dx
+        d = np.random.default_rng(seed).uniform(-fraction * dx, fraction * dx, size=(f.n, 2))
+        f.x += d[f.pid, 0]
+        f.y += d[f.pid, 1]
+        self.wrap_periodic()
+        self._sort_fluid()
 
     def _rest_masses(self, tolerance: float = 1e-10, max_iterations: int = 100) -> None:
         """Masses that put a non-Boussinesq start at its rest density (a stratified or hydrostatic start).

@@ -113,6 +113,10 @@ INITIAL_SECTION = {
         choices=("uniform", "conduction"),
     ),
     "U": Field("float", 1.0, "velocity amplitude of the initial field", minimum=0.0),
+    "jitter": Field("float", 0.0, "displace each fluid particle of the start lattice by a uniform random amount "
+                    "in [-jitter dx, jitter dx] along each axis, masses kept (a disordered start; below 0.5, "
+                    "so that no particle leaves the walls)", minimum=0.0, maximum=0.49),
+    "seed": Field("int", 0, "seed of initial.jitter's random numbers (numpy.random.default_rng)", minimum=0),
 }
 
 RUN_SECTION = {

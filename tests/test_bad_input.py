@@ -87,6 +87,7 @@ CASES = [
     ("epsilon-0", lambda d: ["run", NONB, "--set", "fluid.epsilon=0"], "fluid.epsilon"),
     ("wall-below-0-K", lambda d: ["run", NONB, "--set", "domain.right.temperature=-1"], "domain.right.temperature"),
     ("initial-below-0-K", lambda d: ["reference", NONB, "--set", "initial.temperature=-0.9"], "initial.temperature"),
+    ("jitter-half-dx", lambda d: ["run", COND, "--set", "initial.jitter=0.5"], "initial.jitter"),
     ("conduction-without-a-wall-pair", lambda d: ["run", NONB, "--set", "initial.temperature_profile='conduction'",
                                                   "--set", "domain.right.thermal='adiabatic'"],
      "initial.temperature_profile"),
