@@ -263,3 +263,23 @@ def test_committed_records_fresh_then_stale_when_the_digest_changes(tmp_path):
     runs, _ = run_suite(suite, LocalExecutor(1), RunStore(tmp_path / "s4"), force=True, log=lambda s: None)
     assert [r.source for r in runs[:3]] == ["computed"] * 3
     assert json.loads(recs[0].read_text())["record"]["harness"]["digest"] != "sph-0000000000000000"
+
+
+def test_sigterm_stops_the_suite_not_only_the_case_it_reaches(tmp_path):
+    """SIGTERM during a case ends that case "interrupted" and then the whole suite, exit 143; the later
+    cases are not started (before, the suite went on to the next case with the signal spent)."""
+    suite_path = _tiny(tmp_path, levels=(8, 60, 64), t_end=2.0)
+    store_dir = tmp_path / "store"
+    args = [sys.executable, "-m", "verification", "verify", "--suite", str(suite_path), "--out", str(tmp_path / "o"),
+            "--store", str(store_dir)]
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT)
+    deadline = time.time() + 120
+    while time.time() < deadline and not [p for p in store_dir.rglob("*.json") if not p.name.startswith(".")]:
+        time.sleep(0.02)
+    time.sleep(3.0)          # level 8 is stored; level 60 (its passes compiled and cached by level 8) is stepping
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM, out
+    assert "sph.conduction@60: interrupted: SIGTERM" in out and "the suite stopped there" in out, out
+    assert "@64" not in out, out

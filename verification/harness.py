@@ -11,7 +11,10 @@ For each case and level the scene is loaded with the case's overrides and
    hours of runs), recomputed when it says ``"recompute"`` -- unless ``force``;
 3. otherwise it is computed by the executor, and the result is put in the
    store (and, for a suite with records, the records folder) as soon as it
-   comes back, so a suite killed part-way recomputes only what had not finished.
+   comes back (a run that ended "ok" or was stopped by a monitor; not one interrupted or at
+   max_steps), so a suite killed part-way recomputes only what had not finished. SIGINT or SIGTERM
+   stops the case it reaches (its result says "interrupted") and then the suite
+   (:class:`SuiteInterrupted`; ``sphv verify`` exits 128 + the signal's number).
 
 A case whose solver refuses its scene (``Solver.refuses``) is not run: its
 runs are ``pending`` with the solver's reason. Runs of different cases with
@@ -21,6 +24,7 @@ Boussinesq solution is also the FiPy case at that grid) are computed once.
 from __future__ import annotations
 
 import copy
+import signal
 import time
 from dataclasses import dataclass, field
 
@@ -29,6 +33,24 @@ from sphv_common.scene import load_scene
 
 from .solvers import get
 from .store import Records, RunStore, run_key
+
+
+class SuiteInterrupted(Exception):
+    """A case came back "interrupted" (SIGINT or SIGTERM reached the solver loop): the suite stops there.
+    ``signum`` is the signal's number; the finished cases are already in the store."""
+
+    def __init__(self, signum: int, case: str):
+        super().__init__(f"{case}: interrupted by {signal.Signals(signum).name}")
+        self.signum, self.case = signum, case
+
+
+def _interrupted(status) -> int | None:
+    """The signal number of an "interrupted: SIGNAME at ..." status, else None."""
+    text = str(status or "")
+    if not text.startswith("interrupted: "):
+        return None
+    name = text.split()[1]
+    return int(getattr(signal, name, signal.SIGTERM))
 
 
 @dataclass
@@ -48,6 +70,12 @@ class Run:
     @property
     def ok(self) -> bool:
         return self.record is not None and self.record.get("status") == "ok"
+
+    @property
+    def complete(self) -> bool:
+        """Ended "ok" or stopped by a monitor: a result the same code gives again, so it is stored
+        (a stability study expects some to stop), unlike an interrupted run or one at max_steps."""
+        return self.ok or (self.record is not None and str(self.record.get("status", "")).startswith("monitor:"))
 
     def provenance(self) -> dict:
         rec = self.record or {}
@@ -129,7 +157,7 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
             rec["harness"] = {"digest": run.digest, "key": run.key, "case": run.case_id, "level": run.level,
                               "harness_code_version": code_version()}
             run.record, run.source = rec, "computed"
-            if run.ok:
+            if run.complete:
                 if j == 0:
                     store.put(run.key, rec)
                 if _records_for(suite, records, run):
@@ -137,4 +165,7 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
         log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: {result.get('status')}, "
             f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"
             f"  [{time.perf_counter() - t0:.0f} s]")
+        signum = _interrupted(result.get("status"))
+        if signum is not None:     # the signal was meant for the suite, not only for the case it reached
+            raise SuiteInterrupted(signum, f"{first.case_id}@{first.level}")
     return runs

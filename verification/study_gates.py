@@ -24,6 +24,10 @@ summary.json and the exit status treat it like any other). A regime gate's value
 * ``record`` -- the largest relative difference between the committed thresholds file
   (``verification.thresholds``) and the thresholds computed now.
 
+A stability study's one gate (``<id>/outcome``) is its verdict (``verification.stability``): its value
+the time to steady state (``steady``, bounded by t_end / 2), the time reached (``bounded``, at least
+t_end) or the time a monitor stopped it (``stops``).
+
 A real-gas gate's value is the check's number (``verification.coolprop_checks``) and its reference the
 check's bound: ``expect = "within"`` passes when value <= bound, ``"exceeds"`` when value > bound.
 """
@@ -31,7 +35,7 @@ from __future__ import annotations
 
 import math
 
-from . import coolprop_checks, regime_map
+from . import coolprop_checks, regime_map, stability
 from .gates import case_runs
 
 
@@ -135,8 +139,25 @@ def real_gas_gate(gate, study, rows: dict) -> dict:
     return out
 
 
+def stability_gate(study, row: dict, runs) -> dict:
+    metric, lo, hi = {"steady": ("t_steady", None, None if row["t_end"] is None else 0.5 * row["t_end"]),
+                      "bounded": ("t_reached", row["t_end"], None), "stops": ("t_stopped", None, None)}[study.expect]
+    out = _gate(f"{study.id}/outcome", study.id, metric, "stability", study.level,
+                f"issue #11 must-show 1: expected '{study.expect}' -- {study.why}", lo, hi)
+    out["solver"] = "sph"
+    if study.expect == "stops":
+        out["tolerance"] = "a monitor stops it" + (f" ({study.monitor})" if study.monitor else "")
+    out.update(value=row["t_steady"] if study.expect == "steady" else row["t_reached"], status=row["verdict"],
+               note=row["note"] + (" (stale record)" if row["stale"] else ""),
+               runs=[r.provenance() for r in case_runs(runs, study.id)])
+    if row["source"] == "pending":
+        out["status"] = "pending"
+    return out
+
+
 def results(suite, runs) -> dict:
-    """``{"regimes": {id: regime_map result}, "real_gas": {id: coolprop rows}}`` of the suite's studies."""
+    """``{"regimes": {id: regime_map result}, "real_gas": {id: coolprop rows}, "stability": {id: row}}``
+    of the suite's studies."""
     regimes = {s.id: regime_map.evaluate(s, runs) for s in suite.regimes}
     real_gas = {}
     for s in suite.real_gas:
@@ -144,7 +165,8 @@ def results(suite, runs) -> dict:
             real_gas[s.id] = coolprop_checks.study_rows(s, regimes[s.bounds])
         except Exception as err:          # noqa: BLE001 -- no bound (missing runs): every gate of it fails, named
             real_gas[s.id] = {"id": s.id, "error": f"{type(err).__name__}: {err}", "checks": []}
-    return {"regimes": regimes, "real_gas": real_gas}
+    rows = {s.id: stability.outcome(s, suite.case(s.id), runs) for s in suite.stability}
+    return {"regimes": regimes, "real_gas": real_gas, "stability": rows}
 
 
 def evaluate(suite, runs, found: dict | None = None) -> list[dict]:
@@ -162,4 +184,5 @@ def evaluate(suite, runs, found: dict | None = None) -> list[dict]:
                 out.append(failed)
             else:
                 out.append(real_gas_gate(g, s, rows))
+    out += [stability_gate(s, found["stability"][s.id], runs) for s in suite.stability]
     return out

@@ -30,6 +30,7 @@ is the worked example)::
 
     [[regime]]                      # a Boussinesq-or-not map: expands into FiPy cases (verification.suite_studies)
     [[real_gas]]                    # CoolProp checks of a scene (verification.suite_studies)
+    [[stability]]                   # a hard SPH case judged on its outcome and monitors (verification.suite_studies)
 
 Every gate must state ``reason``; a reference must name its source (a table
 row carries the source column of ``references/published/*.csv``). Bad input
@@ -86,6 +87,7 @@ class Suite:
     record_solvers: list | None = None
     regimes: list = field(default_factory=list)    # verification.suite_studies.RegimeStudy
     real_gas: list = field(default_factory=list)   # verification.suite_studies.RealGasStudy
+    stability: list = field(default_factory=list)  # verification.suite_studies.StabilityStudy
 
     def case(self, case_id: str) -> Case:
         return next(c for c in self.cases if c.id == case_id)
@@ -201,7 +203,15 @@ def load_suite(name_or_path: str) -> Suite:
         regimes.append(study)
         cases.extend(generated)
     real_gas = [suite_studies.real_gas(rg, i, path) for i, rg in enumerate(raw.get("real_gas", []))]
-    suite_studies.check_links(regimes, real_gas, seen)
+    stability = []
+    for i, rs in enumerate(raw.get("stability", [])):
+        study, case = suite_studies.stability(rs, i, path)
+        if case.id in seen:
+            raise SceneError(f"stability {study.id!r}.id", "listed twice")
+        seen.add(case.id)
+        stability.append(study)
+        cases.append(case)
+    suite_studies.check_links(regimes, real_gas, seen, stability)
     if not cases:
         raise SceneError(str(path), "the suite lists no [[case]]")
     for case in cases:
@@ -215,4 +225,4 @@ def load_suite(name_or_path: str) -> Suite:
         raise SceneError("stale", f"expected 'report' or 'recompute', got {stale!r}")
     return Suite(name=raw.get("name", path.stem), description=raw.get("description", ""), path=path,
                  cases=cases, records=(path.parent / records).resolve() if records else None, stale=stale,
-                 record_solvers=raw.get("record_solvers"), regimes=regimes, real_gas=real_gas)
+                 record_solvers=raw.get("record_solvers"), regimes=regimes, real_gas=real_gas, stability=stability)

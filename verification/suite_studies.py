@@ -54,6 +54,25 @@ on one scene, with the bounds measured by a regime study of the same suite::
       expect = "within"                   # within | exceeds (the bound)
       reason = "..."
 
+A **stability study** is one hard SPH case (issue #11) run to its end, judged on its outcome and
+reported with the history of every monitor (``verification.stability``). It expands into one SPH case
+at one resolution, with the scene's own stop at steady state switched off (``run.steady_tolerance =
+0``) so that a case that reaches steady state runs on to ``run.t_end``::
+
+    [[stability]]
+    id = "stability.boussinesq.ra1e6"
+    title = "..."
+    scene = "cavity_boussinesq"
+    set = ["fluid.Ra=1e6", "run.t_end=80"]
+    level = 100                           # particles per side
+    expect = "steady"                     # steady: reaches steady state by t_end / 2 and runs on to t_end
+                                          # bounded: runs to t_end, every monitor green (steady or not)
+                                          # stops: beyond the method -- a monitor stops it
+    monitor = "density"                   # stops only, optional: the monitor expected to trip
+    steady_tolerance = 1e-3               # optional: the steady criterion's tolerance (sph_core.monitors.steady)
+    reference = "fv.boussinesq.ra1e6"     # optional: a case of this suite at the same parameters, compared
+    why = "what makes the case hard, or why it is beyond the method"   # required
+
 Bad input raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
 """
 from __future__ import annotations
@@ -66,6 +85,8 @@ from sphv_common.errors import SceneError
 from .suite_file import Case, _need, find_scene
 
 REGIME_CHECKS = ("limit", "monotonic", "order", "grid", "record")
+STABILITY_EXPECT = ("steady", "bounded", "stops")
+MONITORS = ("nan", "density", "mach", "escaped", "dt")   # sph_core.monitors, by the name its status line gives
 REAL_GAS_EXPECT = ("within", "exceeds")
 LAWS = ("constant", "sutherland", "coolprop")
 
@@ -133,6 +154,18 @@ class RealGasStudy:
     bounds: str
     level: float
     gates: list = field(default_factory=list)
+
+
+@dataclass
+class StabilityStudy:
+    id: str
+    title: str
+    level: int
+    expect: str
+    why: str
+    monitor: str | None = None
+    steady_tolerance: float = 1e-3
+    reference: str | None = None
 
 
 def _number(val) -> bool:
@@ -310,8 +343,49 @@ def real_gas(raw: dict, index: int, suite_path: Path) -> RealGasStudy:
     return study
 
 
-def check_links(regimes: list, real_gases: list, case_ids: set) -> None:
-    """Study ids unique and apart from the case ids; every real-gas study's bounds name a regime study."""
+def stability(raw: dict, index: int, suite_path: Path) -> tuple[StabilityStudy, Case]:
+    """The study of one ``[[stability]]`` table and its one SPH case (id: the study's)."""
+    where = f"stability[{index}]"
+    _unknown(raw, {"id", "title", "scene", "set", "level", "expect", "monitor", "steady_tolerance", "reference",
+                   "why"}, where)
+    sid = _need(raw, "id", where, str)
+    where = f"stability {sid!r}"
+    level = _need(raw, "level", where, int)
+    if isinstance(level, bool) or level < 4:
+        raise SceneError(f"{where}.level", f"expected an integer >= 4, got {level!r}")
+    expect = _need(raw, "expect", where, str)
+    if expect not in STABILITY_EXPECT:
+        raise SceneError(f"{where}.expect", f"expected one of {', '.join(STABILITY_EXPECT)}, got {expect!r}")
+    monitor = raw.get("monitor")
+    if monitor is not None and (expect != "stops" or monitor not in MONITORS):
+        raise SceneError(f"{where}.monitor", f"expected one of {', '.join(MONITORS)} with expect = 'stops', "
+                                             f"got {monitor!r} with expect = {expect!r}")
+    tol = raw.get("steady_tolerance", 1e-3)
+    if not _number(tol) or tol <= 0:
+        raise SceneError(f"{where}.steady_tolerance", f"expected a number > 0, got {tol!r}")
+    why = _need(raw, "why", where, str)
+    if not why.strip():
+        raise SceneError(f"{where}.why", "a stability case states what makes it hard (or why it is beyond the method)")
+    overrides = raw.get("set", [])
+    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
+        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
+    reference = raw.get("reference")
+    if reference is not None and not isinstance(reference, str):
+        raise SceneError(f"{where}.reference", f"expected a case id, got {reference!r}")
+    study = StabilityStudy(id=sid, title=raw.get("title", ""), level=level, expect=expect, why=why.strip(),
+                           monitor=monitor, steady_tolerance=float(tol), reference=reference)
+    case = Case(id=sid, scene=find_scene(_need(raw, "scene", where, str), suite_path, f"{where}.scene"),
+                solver="sph", levels=[level], metrics=["nu_hot"], overrides=list(overrides) + ["run.steady_tolerance=0"],
+                title=study.title, study=sid)
+    return study, case
+
+
+def check_links(regimes: list, real_gases: list, case_ids: set, stabilities: list = ()) -> None:
+    """Study ids unique and apart from the case ids (a stability study's case has its id); every real-gas
+    study's bounds name a regime study; a stability study's reference names a case of the suite."""
+    for s in stabilities:
+        if s.reference is not None and s.reference not in case_ids:
+            raise SceneError(f"stability {s.id!r}.reference", f"no case {s.reference!r} in this suite")
     seen = set()
     for s in [*regimes, *real_gases]:
         if s.id in seen or s.id in case_ids:

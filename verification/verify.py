@@ -2,7 +2,8 @@
 
 Exit status: 0 when every gate passes (pending gates included, see
 ``verification.gates``), 1 when any fails -- the last lines of the output
-name each failed gate --, 2 on bad input (an unknown suite, a bad case key).
+name each failed gate --, 2 on bad input (an unknown suite, a bad case key), 128 + the signal's
+number when SIGINT or SIGTERM stopped it (130, 143; no report is written).
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from sphv_common.provenance import code_version
 
 from . import gates as gates_mod
 from .executor import make_executor
-from .harness import execute, plan
+from .harness import SuiteInterrupted, execute, plan
 from .store import RunStore
 from .suite_file import load_suite
 
@@ -37,7 +38,12 @@ def main(args) -> int:
     print(f"sphv verify: suite {suite.name!r} ({suite.path}), {len(suite.cases)} cases, store {store.root}",
           flush=True)
     executor = make_executor(args.jobs, args.scheduler, threads=args.threads)
-    runs, gates = run_suite(suite, executor, store, force=args.force, log=lambda s: print(s, flush=True))
+    try:
+        runs, gates = run_suite(suite, executor, store, force=args.force, log=lambda s: print(s, flush=True))
+    except SuiteInterrupted as stop:
+        print(f"sphv verify: {stop}; the suite stopped there (the finished cases are in the store: "
+              f"the same command goes on from them)", flush=True)
+        return 128 + stop.signum
     if args.strict:
         for g in gates:
             if g["status"] == "pending":

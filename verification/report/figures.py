@@ -17,6 +17,9 @@ is left out rather than drawn empty:
   on the same axes;
 * ``residuals`` -- the FiPy monitors (scaled residuals against sweep) of the
   hardest case (most sweeps);
+* ``stability`` -- for the stability studies (``verification.stability``): each monitor's history
+  (largest density error and rms Mach number over their limits, time step over the first) and the hot
+  wall's Nu(t), one line per case, the stop of a tripped case marked;
 * ``gate_margins`` -- for every judged gate, its error (or value) over its tolerance.
 """
 from __future__ import annotations
@@ -272,6 +275,45 @@ def residuals(suite, runs, summary):
             "png": _png(fig)}
 
 
+def stability(suite, runs, summary):
+    from ..stability import series
+
+    drawn = []
+    for row in summary.get("stability", []):
+        rs = case_runs(runs, row["id"])
+        if rs and rs[0].record and (rs[0].record.get("history") or {}).get("t"):
+            drawn.append((row, series(rs[0].record)))
+    if not drawn:
+        return None
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7), sharex=False)
+    panels = (("density", "max |rho/rho* - 1| / run.max_density_error", axes[0][0], "linear"),
+              ("mach", "rms Mach / run.max_mach", axes[0][1], "log"),
+              ("dt", "stable dt / first dt", axes[1][0], "linear"),
+              ("nu_hot", "Nu at the hot wall", axes[1][1], "linear"))
+    colours = plt.get_cmap("tab10" if len(drawn) <= 10 else "tab20")
+    for i, (row, ser) in enumerate(drawn):
+        label, colour = row["id"].removeprefix("stability."), colours(i % colours.N)
+        for key, _, ax, _ in panels:
+            y = ser.get(key)
+            if not y:
+                continue
+            ax.plot(ser["t"], y, lw=1, label=label, color=colour)
+            if row["status"].startswith("monitor:"):
+                ax.plot(ser["t"][-1], y[-1], "x", color=colour, ms=8)
+    for key, title, ax, scale in panels:
+        ax.set_yscale(scale)
+        ax.set_xlabel("t (buoyant time units)")
+        ax.set_ylabel(title, fontsize=8)
+        ax.grid(alpha=0.3)
+        if key in ("density", "mach"):
+            ax.axhline(1.0, color="k", lw=1, ls=":")
+    axes[0][0].legend(fontsize=6)
+    return {"id": "stability", "title": "Stability studies: every monitor's history",
+            "caption": "Sampled every run.diagnostics_every; 1 on the top panels is the monitor's trip; x marks the "
+                       "last sample of a run a monitor stopped. Nu from the hot wall's heat (verification.metrics' scale).",
+            "png": _png(fig)}
+
+
 def gate_margins(suite, runs, summary):
     rows = []
     for g in summary["gates"]:
@@ -301,7 +343,8 @@ def gate_margins(suite, runs, summary):
             "png": _png(fig)}
 
 
-FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, regime_map, cost_accuracy, residuals, gate_margins)
+FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, regime_map, cost_accuracy, residuals, stability,
+           gate_margins)
 
 
 def all_figures(suite, runs, summary) -> list[dict]:

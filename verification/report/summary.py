@@ -1,6 +1,7 @@
 """``summary.json``: every gate (name, value, reference and its source, tolerance and its reason,
 pass/fail/pending, the runs it came from), every run, every convergence study, the cost table, the
-regime maps (``verification.regime_map``) and the real-gas checks (``verification.coolprop_checks``)."""
+regime maps (``verification.regime_map``), the real-gas checks (``verification.coolprop_checks``) and
+the stability studies (``verification.stability``)."""
 from __future__ import annotations
 
 import datetime as _dt
@@ -98,6 +99,7 @@ def build(suite, runs, gates, elapsed_s: float, found: dict | None = None) -> di
         "gates": gates, "runs": run_rows, "studies": studies, "cost": cost,
         "stale_runs": [f"{r.case_id}@{r.level}" for r in runs if r.stale],
         "regimes": list(found["regimes"].values()), "real_gas": list(found["real_gas"].values()),
+        "stability": list(found["stability"].values()),
     }
 
 

@@ -1,4 +1,5 @@
-"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv, regimes.csv, regime_points.csv, real_gas.csv."""
+"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv, regimes.csv, regime_points.csv, real_gas.csv,
+stability.csv."""
 from __future__ import annotations
 
 import csv
@@ -49,3 +50,9 @@ def write_all(out: Path, s: dict) -> None:
            [[g["id"], g["scene"], g["state"]["T_cold"], g["state"]["T_hot"], g["state"]["p0"], g["state"]["law"],
              c["name"], c["value"], c["bound"], c["within"], c["bound_source"]]
             for g in s["real_gas"] if not g.get("error") for c in g["checks"]])
+    _write(out / "stability.csv", ["study", "level", "expect", "verdict", "status", "t_end", "t_reached", "t_steady",
+                                   "density_peak", "mach_peak", "dt_min_over_first", "nu_hot", "reference_nu_hot",
+                                   "wall_time_s", "why"],
+           [[r["id"], r["level"], r["expect"], r["verdict"], r["status"], r["t_end"], r["t_reached"], r["t_steady"],
+             r["peaks"].get("density"), r["peaks"].get("mach"), r["peaks"].get("dt_min_over_first"), r["nu_hot"],
+             r["reference_nu_hot"], r["wall_time_s"], r["why"]] for r in s.get("stability", [])])
