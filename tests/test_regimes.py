@@ -235,3 +235,57 @@ def test_coolprop_checks_of_air():
     assert wide["law_mu"].value < 0.025
     with pytest.raises(SceneError, match="fluid.epsilon"):
         coolprop_checks.state_of({"fluid": {"epsilon": None}, "domain": {}})
+
+
+class FakeSphExecutor(FakeExecutor):
+    """FiPy tasks as :class:`FakeExecutor` (the map's grid); SPH tasks the same solution 1 % high in nu_hot
+    and u_max (a resolution bias), with no p_th_ratio in the Boussinesq run (as the SPH core reports)."""
+
+    def run(self, tasks, use_cache=True):
+        for i, (solver, scene) in enumerate(tasks):
+            if solver != "sph":
+                yield from ((i, rec) for _, rec in super().run([(solver, scene)]))
+                continue
+            self.tasks += 1
+            fluid, m = scene["fluid"], dict(BASE)
+            if "buoyancy_nonboussinesq" in scene["effects"]:
+                for k, (c, p) in COEF[fluid["properties"]].items():
+                    m[k] *= 1 + c * fluid["epsilon"] ** p
+            else:
+                m.pop("p_th_ratio")
+            m["nu_hot"] *= 1.01
+            m["u_max"] *= 1.01
+            yield i, {"status": "ok", "metrics": m, "scene": scene, "wall_time_s": 0.0}
+
+
+def test_the_sph_side_of_a_regime_study(tmp_path):
+    """``[regime.sph]`` adds SPH cases (one Boussinesq, one per law and epsilon of its subset) at its level,
+    with its run overrides; with a bias common to every SPH run the SPH deviations equal FiPy's (the bias
+    cancels in q_nonB / q_B) and each SPH value sits 1 % from FiPy's; the Boussinesq p_th/p0 is 1; a bad
+    key of the table is named."""
+    path = tmp_path / "regimes.toml"
+    path.write_text(SUITE.replace('  [[regime.check]]\n', '  [regime.sph]\n  level = 12\n  epsilons = [0.1, 0.2, 0.4]\n'
+                                  '  properties = ["constant"]\n  set = ["run.t_end=3"]\n  [[regime.check]]\n', 1))
+    suite = load_suite(str(path))
+    study = suite.regimes[0]
+    sph = [c for c in suite.cases if c.solver == "sph"]
+    assert [c.id for c in sph] == ["rg.sph.boussinesq", "rg.sph.constant.eps0.1", "rg.sph.constant.eps0.2",
+                                   "rg.sph.constant.eps0.4"]
+    assert all(c.levels == [12] and c.overrides[-1] == "run.t_end=3" and c.study == "rg" for c in sph)
+    runs = plan(suite)
+    execute(suite, runs, FakeSphExecutor(), RunStore(tmp_path / "store"), log=lambda s: None)
+    res = regime_map.evaluate(study, runs)["sph"]
+    assert not res["missing"] and res["boussinesq"]["p_th_ratio"] == 1.0
+    fv = {(p["properties"], p["epsilon"]): p for p in regime_map.evaluate(study, runs)["points"]}
+    for p in res["points"]:
+        for m in ("nu_hot", "u_max", "p_th_ratio"):
+            assert p["deviation"][m] == pytest.approx(fv[("constant", p["epsilon"])]["deviation"][m], rel=1e-9)
+        assert p["against_fipy"]["nu_hot"] == pytest.approx(0.01, rel=1e-9)
+        assert p["against_fipy"]["p_th_ratio"] == pytest.approx(0.0, abs=1e-12)
+    assert res["thresholds"]["constant"]["u_max"]["0.05"]["epsilon"] == pytest.approx(0.2)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SUITE.replace('  [[regime.check]]\n', '  [regime.sph]\n  level = 12\n  epsilons = [0.3]\n'
+                                 '  [[regime.check]]\n', 1))
+    with pytest.raises(SceneError) as err:
+        load_suite(str(bad))
+    assert err.value.key == "regime 'rg'.sph.epsilons"

@@ -36,6 +36,12 @@ bound of the CoolProp checks (``verification.coolprop_checks``). It assumes
 the flow responds to the relative variation of mu and k across the cavity,
 not to T0 itself (first order in the variation).
 
+**SPH side.** With ``[regime.sph]`` the same deviations and thresholds are computed from SPH
+non-Boussinesq runs against an SPH Boussinesq run at one resolution (``sph``), and each SPH value is
+set against FiPy's on the map's grid (``against_fipy``): whether the particle method finds the
+Boussinesq model failing where the finite-volume one does. An SPH value carries the run-to-run scatter
+of a particle method (about 0.4 % in nu_hot at 50 per side), so a deviation below that is not resolved.
+
 **Ra sensitivity.** s_q = [q(Ra(1+s)) - q(Ra(1-s))] / (2 s q(Ra)) = d ln q / d ln Ra
 from the Boussinesq solutions. A relative error delta_beta of the expansion
 coefficient is the same relative error of Ra = g beta dT L^3/(nu kappa), so
@@ -133,9 +139,7 @@ def evaluate(study, runs) -> dict:
            "properties": study.properties, "metrics": study.metrics, "levels": study.levels,
            "boussinesq": bous, "points": [], "deviation": {}, "thresholds": {}, "missing": []}
 
-    def dev(value, ref):
-        return None if value is None or ref in (None, 0.0) else value / ref - 1.0
-
+    dev = _dev
     values = {}
     for law in study.properties:
         out["deviation"][law] = {m: [] for m in study.metrics}
@@ -157,6 +161,49 @@ def evaluate(study, runs) -> dict:
     out["property_effect"] = _property_effect(study, values, out)
     out["ra_sensitivity"] = _ra_sensitivity(study, runs, bous)
     out["checks"] = _grid_checks(study, runs)
+    out["sph"] = _sph(study, runs, values, bous)
+    return out
+
+
+def _dev(value, ref):
+    return None if value is None or ref in (None, 0.0) else value / ref - 1.0
+
+
+def _sph(study, runs, fv_values: dict, fv_bous: dict) -> dict | None:
+    """The SPH side (``[regime.sph]``): SPH non-Boussinesq against SPH Boussinesq at one resolution, the
+    same deviations and thresholds as FiPy's, and each SPH value against FiPy's on the map's grid."""
+    side = study.sph
+    if side is None:
+        return None
+    bous_run = _run_at(runs, study.point("boussinesq", sph=True).case_id, side.level)
+    bous = {m: _value(bous_run, m) for m in study.metrics}
+    if "p_th_ratio" in bous and bous["p_th_ratio"] is None and bous_run is not None and bous_run.ok:
+        bous["p_th_ratio"] = 1.0       # a Boussinesq run has no thermodynamic pressure: p_th / p0 = 1
+    out = {"level": side.level, "epsilons": side.epsilons, "properties": side.properties, "boussinesq": bous,
+           "boussinesq_against_fipy": {m: _dev(bous[m], fv_bous.get(m)) for m in study.metrics},
+           "points": [], "deviation": {}, "thresholds": {}, "missing": []}
+    if bous_run is None or not bous_run.ok:
+        out["missing"].append(f"{study.point('boussinesq', sph=True).case_id}@{side.level}: "
+                              f"{(bous_run.record or {}).get('status') or bous_run.note if bous_run else 'no run'}")
+    for law in side.properties:
+        out["deviation"][law] = {m: [] for m in study.metrics}
+        for eps in side.epsilons:
+            pt = study.point("low_mach", law, eps, sph=True)
+            run = _run_at(runs, pt.case_id, side.level)
+            vals = {m: _value(run, m) for m in study.metrics}
+            if run is None or not run.ok:
+                out["missing"].append(f"{pt.case_id}@{side.level}: "
+                                      f"{(run.record or {}).get('status') or run.note if run else 'no run'}")
+            fv = fv_values.get((law, eps), {})
+            row = {"properties": law, "epsilon": eps, "Ga": 2 * eps, "values": vals, "fipy": fv,
+                   "deviation": {m: _dev(vals[m], bous[m]) for m in study.metrics},
+                   "against_fipy": {m: _dev(vals[m], fv.get(m)) for m in study.metrics},
+                   "scene_hash": run.scene_hash if run else None}
+            out["points"].append(row)
+            for m in study.metrics:
+                out["deviation"][law][m].append(row["deviation"][m])
+        out["thresholds"][law] = {m: {f"{lv:g}": crossing(side.epsilons, out["deviation"][law][m], lv)
+                                      for lv in study.levels} for m in study.metrics}
     return out
 
 

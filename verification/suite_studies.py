@@ -8,7 +8,9 @@ expands into ordinary FiPy cases -- one per property law and epsilon, the
 Boussinesq solution, and the Boussinesq solution at Ra (1 -+ ra_step) --, so
 its runs go through the run store, the committed records and the executor
 like every other case, and a run it shares with another case (same resolved
-scene and grid) is computed once (``verification.harness``)::
+scene and grid) is computed once (``verification.harness``). With a ``[regime.sph]`` table the
+same map is computed by the SPH core too (SPH non-Boussinesq against SPH Boussinesq at one
+resolution), as SPH cases of the suite, so that the report sets the SPH curves beside FiPy's::
 
     [[regime]]
     id = "regime.ra1e4"
@@ -28,6 +30,12 @@ scene and grid) is computed once (``verification.harness``)::
       grid = 24
       epsilons = [0.1, 0.4]
       properties = ["constant"]           # optional; default: the study's laws
+
+      [regime.sph]                        # optional: the same map computed by the SPH core, beside FiPy's
+      level = 20                          # particles per side
+      epsilons = [0.1, 0.2, 0.4, 0.6]     # optional; a subset of the study's (default: all)
+      properties = ["constant"]           # optional; default: the study's laws
+      set = ["run.t_end=60"]              # optional: overrides of the SPH runs only (run control)
 
       [[regime.gate]]
       name = "boussinesq_limit"           # optional
@@ -115,6 +123,16 @@ class StudyGate:
 
 
 @dataclass
+class SphSide:
+    """The SPH side of a regime study (``[regime.sph]``): its level, epsilons, laws and run overrides."""
+    level: int
+    epsilons: list
+    properties: list
+    overrides: list
+    points: list = field(default_factory=list)
+
+
+@dataclass
 class RegimeStudy:
     id: str
     title: str
@@ -131,10 +149,12 @@ class RegimeStudy:
     checks: list = field(default_factory=list)      # [(grid, [epsilons], [laws])]
     points: list = field(default_factory=list)
     gates: list = field(default_factory=list)
+    sph: SphSide | None = None
 
-    def point(self, kind: str, properties: str | None = None, epsilon: float | None = None) -> Point | None:
-        return next((p for p in self.points if p.kind == kind and p.properties == properties
-                     and p.epsilon == epsilon), None)
+    def point(self, kind: str, properties: str | None = None, epsilon: float | None = None,
+              sph: bool = False) -> Point | None:
+        pts = self.sph.points if sph else self.points
+        return next((p for p in pts if p.kind == kind and p.properties == properties and p.epsilon == epsilon), None)
 
 
 @dataclass
@@ -242,11 +262,28 @@ def _ra_text(ra: float) -> str:
     return f"{ra:.6g}"
 
 
+def _sph_side(raw, study: RegimeStudy, where: str) -> SphSide:
+    if not isinstance(raw, dict):
+        raise SceneError(where, f"expected a table, got {raw!r}")
+    _unknown(raw, {"level", "epsilons", "properties", "set"}, where)
+    level = _need(raw, "level", where, int)
+    if isinstance(level, bool) or level < 4:
+        raise SceneError(f"{where}.level", f"expected an integer >= 4, got {level!r}")
+    eps = _epsilons(raw["epsilons"], f"{where}.epsilons") if "epsilons" in raw else list(study.epsilons)
+    if any(e not in study.epsilons for e in eps):
+        raise SceneError(f"{where}.epsilons", f"expected epsilons of the study {study.epsilons}, got {eps!r}")
+    overrides = raw.get("set", [])
+    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
+        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
+    return SphSide(level=level, epsilons=eps, properties=_subset(raw, "properties", study.properties, where),
+                   overrides=list(overrides))
+
+
 def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
     """The study of one ``[[regime]]`` table and the cases it expands into."""
     where = f"regime[{index}]"
     known = {"id", "title", "boussinesq", "low_mach", "set", "grid", "epsilons", "properties", "metrics", "levels",
-             "ra_step", "record", "check", "gate"}
+             "ra_step", "record", "check", "gate", "sph"}
     _unknown(raw, known, where)
     sid = _need(raw, "id", where, str)
     where = f"regime {sid!r}"
@@ -306,6 +343,19 @@ def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
         for eps in study.epsilons:
             add("low_mach", study.low_mach, [f"fluid.epsilon={eps!r}", f"fluid.properties='{law}'"], law, eps,
                 grids_at(law, eps), suffix=f"{law}.eps{eps:g}")
+    if "sph" in raw:
+        study.sph = _sph_side(raw["sph"], study, f"{where}.sph")
+        side = study.sph
+        for kind, scene, sets, law, eps in (
+                [("boussinesq", study.boussinesq, [], None, None)]
+                + [("low_mach", study.low_mach, [f"fluid.epsilon={eps!r}", f"fluid.properties='{law}'"], law, eps)
+                   for law in side.properties for eps in side.epsilons]):
+            suffix = "sph.boussinesq" if kind == "boussinesq" else f"sph.{law}.eps{eps:g}"
+            cid = f"{sid}.{suffix}"
+            cases.append(Case(id=cid, scene=scene, solver="sph", levels=[side.level], metrics=list(metrics),
+                              overrides=list(overrides) + sets + side.overrides, title=f"{study.title}: {suffix}",
+                              study=sid))
+            side.points.append(Point(cid, kind, law, eps, [side.level]))
     if study.ra_step is not None:
         from sphv_common.scene import load_scene
         ra = load_scene(study.boussinesq, study.overrides)["fluid"]["Ra"]

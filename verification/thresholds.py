@@ -91,6 +91,7 @@ def record_of(suite, study, result: dict, runs) -> dict:
     from .solvers import get
 
     mine = {p.case_id for p in study.points}
+    result = {k: v for k, v in result.items() if k != "sph"}    # the file holds FiPy's map, which advise reads
     return {"format": FORMAT, "regime": result,
             "provenance": {"command": COMMAND.format(suite=suite.name), "suite": str(suite.path.name),
                            "study": study.id, "grid": study.grid, "code_version": code_version(),

@@ -12,7 +12,8 @@ is left out rather than drawn empty:
   each grid, with de Vahl Davis' maxima;
 * ``regime_map`` -- for each regime study (``verification.regime_map``): |d_q| against Ga = 2 epsilon,
   log-log, per metric and property law, with the 1, 2, 5 % levels and the thresholds marked; and Nu and
-  p_th/p0 against Ga for FiPy Boussinesq and FiPy low Mach (constant properties, Sutherland);
+  p_th/p0 against Ga for FiPy Boussinesq and FiPy low Mach (constant properties, Sutherland), and the
+  SPH Boussinesq and non-Boussinesq values where the study has an SPH side;
 * ``cost_accuracy`` -- error against wall time for every study, SPH and FiPy
   on the same axes;
 * ``residuals`` -- the FiPy monitors (scaled residuals against sweep) of the
@@ -194,6 +195,14 @@ def _regime_figure(res):
             t = res["thresholds"][law][m][f"{res['levels'][0]:g}"]
             if t["kind"] == "interpolated":
                 ax.plot([t["Ga"]], [res["levels"][0]], "k|", ms=14)
+    sph = res.get("sph")
+    if sph:                                     # the SPH map: hollow markers, the FiPy colours, no lines
+        for law in sph["properties"]:
+            for m in res["metrics"]:
+                pts = [(2 * e, abs(d)) for e, d in zip(sph["epsilons"], sph["deviation"][law][m]) if d]
+                if pts:
+                    ax.loglog(*zip(*pts), ls="none", marker=MARKERS.get(m, "o"), ms=6, mfc="none",
+                              color=colours.get(m, "k"), label=f"{m}, {law}, SPH {sph['level']}/side")
     for lv in res["levels"]:
         ax.axhline(lv, color="grey", lw=0.7, ls=":")
         ax.text(ga[0], lv * 1.08, f"{100 * lv:g} %", fontsize=7, color="grey")
@@ -210,6 +219,15 @@ def _regime_figure(res):
                 marker="o", ms=4, color="tab:red", label=f"Nu, low Mach {law}")
         bx2.plot([p["Ga"] for p in rows], [p["values"].get("p_th_ratio") for p in rows], STYLES.get(law, "-"),
                  marker="D", ms=4, color="tab:blue", label=f"p_th/p0, low Mach {law}")
+    if sph:
+        if sph["boussinesq"].get("nu_hot") is not None:
+            bx.axhline(sph["boussinesq"]["nu_hot"], color="k", lw=1, ls="--", label="Nu, SPH Boussinesq")
+        for law in sph["properties"]:
+            rows = [p for p in sph["points"] if p["properties"] == law]
+            bx.plot([p["Ga"] for p in rows], [p["values"].get("nu_hot") for p in rows], ls="none", marker="o",
+                    ms=6, mfc="none", color="tab:red", label=f"Nu, SPH non-Boussinesq {law}")
+            bx2.plot([p["Ga"] for p in rows], [p["values"].get("p_th_ratio") for p in rows], ls="none",
+                     marker="D", ms=6, mfc="none", color="tab:blue", label=f"p_th/p0, SPH non-Boussinesq {law}")
     bx.set_xlabel("Ga = 2 epsilon")
     bx.set_ylabel("mean Nu on the hot wall", color="tab:red")
     bx2.set_ylabel("p_th / p0", color="tab:blue")
@@ -230,7 +248,9 @@ def regime_map(suite, runs, summary):
            f"Pr {r['Pr']:g}, both on the same {r['grid']} grid (solid: constant properties, dashed: Sutherland); "
            f"dotted lines at " + ", ".join(f"{100 * lv:g} %" for lv in r["levels"])
            + f"; ticks: the interpolated {100 * r['levels'][0]:g} % thresholds (power law between the bracketing "
-           f"points, verification.regime_map). Right: Nu and p_th/p0 against Ga.")
+           f"points, verification.regime_map). Right: Nu and p_th/p0 against Ga."
+           + (f" Hollow markers: the same from the SPH core at {r['sph']['level']} per side (SPH non-Boussinesq "
+              f"against SPH Boussinesq)." if r.get("sph") else ""))
     return {"id": "regime_map", "title": f"Boussinesq or not: {r['id']} ({r['title']})", "caption": cap,
             "png": _png(_regime_figure(r))}
 

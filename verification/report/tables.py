@@ -1,4 +1,4 @@
-"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv, regimes.csv, regime_points.csv, real_gas.csv,
+"""CSV tables of a report: gates.csv, runs.csv, studies.csv, cost.csv, regimes.csv, regime_points.csv, regime_sph_points.csv, real_gas.csv,
 stability.csv."""
 from __future__ import annotations
 
@@ -45,6 +45,12 @@ def write_all(out: Path, s: dict) -> None:
            [[r["id"], r["grid"], p["properties"], p["epsilon"], p["Ga"], p["scene_hash"]]
             + [p["values"].get(m) for m in metrics] + [p["deviation"].get(m) for m in metrics]
             for r in s["regimes"] for p in r["points"]])
+    _write(out / "regime_sph_points.csv", ["study", "level", "properties", "epsilon", "Ga", "scene_hash"]
+           + [f"{m}" for m in metrics] + [f"deviation_{m}" for m in metrics] + [f"against_fipy_{m}" for m in metrics],
+           [[r["id"], r["sph"]["level"], p["properties"], p["epsilon"], p["Ga"], p["scene_hash"]]
+            + [p["values"].get(m) for m in metrics] + [p["deviation"].get(m) for m in metrics]
+            + [p["against_fipy"].get(m) for m in metrics]
+            for r in s["regimes"] if r.get("sph") for p in r["sph"]["points"]])
     _write(out / "real_gas.csv", ["study", "scene", "T_cold", "T_hot", "p0", "law", "check", "value", "bound", "within",
                                   "bound_source"],
            [[g["id"], g["scene"], g["state"]["T_cold"], g["state"]["T_hot"], g["state"]["p0"], g["state"]["law"],
