@@ -139,25 +139,10 @@ def evaluate(study, runs) -> dict:
            "properties": study.properties, "metrics": study.metrics, "levels": study.levels,
            "boussinesq": bous, "points": [], "deviation": {}, "thresholds": {}, "missing": []}
 
-    dev = _dev
     values = {}
     for law in study.properties:
-        out["deviation"][law] = {m: [] for m in study.metrics}
-        for eps in study.epsilons:
-            pt = study.point("low_mach", law, eps)
-            run = _run_at(runs, pt.case_id, grid)
-            vals = {m: _value(run, m) for m in study.metrics}
-            values[(law, eps)] = vals
-            if run is None or not run.ok:
-                out["missing"].append(f"{pt.case_id}@{grid}: {run.note or run.source if run else 'no run'}")
-            row = {"properties": law, "epsilon": eps, "Ga": 2 * eps, "values": vals,
-                   "deviation": {m: dev(vals[m], bous[m]) for m in study.metrics},
-                   "scene_hash": run.scene_hash if run else None}
-            out["points"].append(row)
-            for m in study.metrics:
-                out["deviation"][law][m].append(row["deviation"][m])
-        out["thresholds"][law] = {m: {f"{lv:g}": crossing(study.epsilons, out["deviation"][law][m], lv)
-                                      for lv in study.levels} for m in study.metrics}
+        _sweep(out, law, study.epsilons, study.levels, study.metrics, bous, values,
+               lambda eps, law=law: (study.point("low_mach", law, eps).case_id, grid), runs)
     out["property_effect"] = _property_effect(study, values, out)
     out["ra_sensitivity"] = _ra_sensitivity(study, runs, bous)
     out["checks"] = _grid_checks(study, runs)
@@ -183,28 +168,44 @@ def _sph(study, runs, fv_values: dict, fv_bous: dict) -> dict | None:
            "boussinesq_against_fipy": {m: _dev(bous[m], fv_bous.get(m)) for m in study.metrics},
            "points": [], "deviation": {}, "thresholds": {}, "missing": []}
     if bous_run is None or not bous_run.ok:
-        out["missing"].append(f"{study.point('boussinesq', sph=True).case_id}@{side.level}: "
-                              f"{(bous_run.record or {}).get('status') or bous_run.note if bous_run else 'no run'}")
+        out["missing"].append(f"{study.point('boussinesq', sph=True).case_id}@{side.level}: {_status(bous_run)}")
     for law in side.properties:
-        out["deviation"][law] = {m: [] for m in study.metrics}
-        for eps in side.epsilons:
-            pt = study.point("low_mach", law, eps, sph=True)
-            run = _run_at(runs, pt.case_id, side.level)
-            vals = {m: _value(run, m) for m in study.metrics}
-            if run is None or not run.ok:
-                out["missing"].append(f"{pt.case_id}@{side.level}: "
-                                      f"{(run.record or {}).get('status') or run.note if run else 'no run'}")
-            fv = fv_values.get((law, eps), {})
-            row = {"properties": law, "epsilon": eps, "Ga": 2 * eps, "values": vals, "fipy": fv,
-                   "deviation": {m: _dev(vals[m], bous[m]) for m in study.metrics},
-                   "against_fipy": {m: _dev(vals[m], fv.get(m)) for m in study.metrics},
-                   "scene_hash": run.scene_hash if run else None}
-            out["points"].append(row)
-            for m in study.metrics:
-                out["deviation"][law][m].append(row["deviation"][m])
-        out["thresholds"][law] = {m: {f"{lv:g}": crossing(side.epsilons, out["deviation"][law][m], lv)
-                                      for lv in study.levels} for m in study.metrics}
+        _sweep(out, law, side.epsilons, study.levels, study.metrics, bous, {},
+               lambda eps, law=law: (study.point("low_mach", law, eps, sph=True).case_id, side.level), runs,
+               against=fv_values)
     return out
+
+
+def _status(run) -> str:
+    """Why a run gives no values: its status, its note, or that there is none."""
+    return "no run" if run is None else (run.record or {}).get("status") or run.note or run.source
+
+
+def _sweep(out: dict, law: str, epsilons: list, levels: list, metrics: list, bous: dict, values: dict,
+           case_at, runs, against: dict | None = None) -> None:
+    """One property law's sweep into ``out``: a point per epsilon (its values, deviation from ``bous``
+    and, with ``against``, ratio to those values at the same (law, epsilon)), the deviation lists,
+    the thresholds and the missing runs; ``values[(law, eps)]`` gets each point's values.
+    ``case_at(eps)`` gives the (case id, level) of the point's run."""
+    out["deviation"][law] = {m: [] for m in metrics}
+    for eps in epsilons:
+        case_id, level = case_at(eps)
+        run = _run_at(runs, case_id, level)
+        vals = {m: _value(run, m) for m in metrics}
+        values[(law, eps)] = vals
+        if run is None or not run.ok:
+            out["missing"].append(f"{case_id}@{level}: {_status(run)}")
+        row = {"properties": law, "epsilon": eps, "Ga": 2 * eps, "values": vals,
+               "deviation": {m: _dev(vals[m], bous[m]) for m in metrics},
+               "scene_hash": run.scene_hash if run else None}
+        if against is not None:
+            ref = against.get((law, eps), {})
+            row.update(fipy=ref, against_fipy={m: _dev(vals[m], ref.get(m)) for m in metrics})
+        out["points"].append(row)
+        for m in metrics:
+            out["deviation"][law][m].append(row["deviation"][m])
+    out["thresholds"][law] = {m: {f"{lv:g}": crossing(epsilons, out["deviation"][law][m], lv) for lv in levels}
+                              for m in metrics}
 
 
 def _most_sensitive(thresholds: dict, level: str) -> tuple[str | None, dict | None]:
@@ -228,7 +229,7 @@ def _property_effect(study, values, out) -> dict | None:
     for eps in study.epsilons:
         c, s = values[("constant", eps)], values[("sutherland", eps)]
         for m in study.metrics:
-            dev[m].append(None if c[m] is None or s[m] is None or c[m] == 0 else s[m] / c[m] - 1.0)
+            dev[m].append(_dev(s[m], c[m]))
     thresholds = {m: {f"{lv:g}": crossing(study.epsilons, dev[m], lv) for lv in study.levels} for m in study.metrics}
     bound = {}
     for lv in study.levels:
@@ -282,7 +283,7 @@ def _grid_checks(study, runs) -> list[dict]:
                     for grid in (g, study.grid):
                         b = _value(_run_at(runs, ref_id, grid), m)
                         v = _value(_run_at(runs, case_id, grid), m)
-                        d[grid] = None if b in (None, 0.0) or v is None else v / b - 1.0
+                        d[grid] = _dev(v, b)
                     rel = None
                     if None not in d.values() and d[study.grid] != 0:
                         rel = d[g] / d[study.grid] - 1.0

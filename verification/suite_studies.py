@@ -198,6 +198,22 @@ def _unknown(raw: dict, known: set, where: str) -> None:
             raise SceneError(f"{where}.{key}", "unknown key; accepted: " + ", ".join(sorted(known)))
 
 
+def _count(raw: dict, key: str, where: str) -> int:
+    """A required integer >= 4 (a grid or a resolution)."""
+    val = _need(raw, key, where, int)
+    if isinstance(val, bool) or val < 4:
+        raise SceneError(f"{where}.{key}", f"expected an integer >= 4, got {val!r}")
+    return val
+
+
+def _overrides(raw: dict, where: str) -> list:
+    """The optional ``set`` list of KEY=VALUE strings."""
+    val = raw.get("set", [])
+    if not isinstance(val, list) or any(not isinstance(o, str) for o in val):
+        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {val!r}")
+    return list(val)
+
+
 def _epsilons(val, where: str) -> list:
     if not isinstance(val, list) or not val or any(not _number(e) or not 0.0 < e < 1.0 for e in val) \
             or sorted(val) != val or len(set(val)) != len(val):
@@ -266,17 +282,12 @@ def _sph_side(raw, study: RegimeStudy, where: str) -> SphSide:
     if not isinstance(raw, dict):
         raise SceneError(where, f"expected a table, got {raw!r}")
     _unknown(raw, {"level", "epsilons", "properties", "set"}, where)
-    level = _need(raw, "level", where, int)
-    if isinstance(level, bool) or level < 4:
-        raise SceneError(f"{where}.level", f"expected an integer >= 4, got {level!r}")
+    level = _count(raw, "level", where)
     eps = _epsilons(raw["epsilons"], f"{where}.epsilons") if "epsilons" in raw else list(study.epsilons)
     if any(e not in study.epsilons for e in eps):
         raise SceneError(f"{where}.epsilons", f"expected epsilons of the study {study.epsilons}, got {eps!r}")
-    overrides = raw.get("set", [])
-    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
-        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
     return SphSide(level=level, epsilons=eps, properties=_subset(raw, "properties", study.properties, where),
-                   overrides=list(overrides))
+                   overrides=_overrides(raw, where))
 
 
 def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
@@ -287,18 +298,14 @@ def regime(raw: dict, index: int, suite_path: Path) -> tuple[RegimeStudy, list]:
     _unknown(raw, known, where)
     sid = _need(raw, "id", where, str)
     where = f"regime {sid!r}"
-    grid = _need(raw, "grid", where, int)
-    if isinstance(grid, bool) or grid < 4:
-        raise SceneError(f"{where}.grid", f"expected an integer >= 4, got {grid!r}")
+    grid = _count(raw, "grid", where)
     levels = _need(raw, "levels", where, list)
     if not levels or any(not _number(v) or not 0.0 < v < 1.0 for v in levels) or sorted(levels) != levels:
         raise SceneError(f"{where}.levels", f"expected increasing numbers in (0, 1), got {levels!r}")
     ra_step = raw.get("ra_step")
     if ra_step is not None and (not _number(ra_step) or not 0.0 < ra_step < 0.5):
         raise SceneError(f"{where}.ra_step", f"expected a number in (0, 0.5), got {ra_step!r}")
-    overrides = raw.get("set", [])
-    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
-        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
+    overrides = _overrides(raw, where)
     metrics = _need(raw, "metrics", where, list)
     if not metrics or any(not isinstance(m, str) for m in metrics):
         raise SceneError(f"{where}.metrics", f"expected a list of metric names, got {metrics!r}")
@@ -400,9 +407,7 @@ def stability(raw: dict, index: int, suite_path: Path) -> tuple[StabilityStudy, 
                    "why"}, where)
     sid = _need(raw, "id", where, str)
     where = f"stability {sid!r}"
-    level = _need(raw, "level", where, int)
-    if isinstance(level, bool) or level < 4:
-        raise SceneError(f"{where}.level", f"expected an integer >= 4, got {level!r}")
+    level = _count(raw, "level", where)
     expect = _need(raw, "expect", where, str)
     if expect not in STABILITY_EXPECT:
         raise SceneError(f"{where}.expect", f"expected one of {', '.join(STABILITY_EXPECT)}, got {expect!r}")
@@ -416,9 +421,7 @@ def stability(raw: dict, index: int, suite_path: Path) -> tuple[StabilityStudy, 
     why = _need(raw, "why", where, str)
     if not why.strip():
         raise SceneError(f"{where}.why", "a stability case states what makes it hard (or why it is beyond the method)")
-    overrides = raw.get("set", [])
-    if not isinstance(overrides, list) or any(not isinstance(o, str) for o in overrides):
-        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {overrides!r}")
+    overrides = _overrides(raw, where)
     reference = raw.get("reference")
     if reference is not None and not isinstance(reference, str):
         raise SceneError(f"{where}.reference", f"expected a case id, got {reference!r}")
