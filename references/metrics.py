@@ -19,6 +19,9 @@ with Delta theta = theta_hot - theta_cold.
 * ``u_profile``, ``v_profile`` -- u(x=Lx/2, y) and v(x, y=Ly/2) at the same
   ``PROFILE_POINTS`` = 101 equally spaced points 0..1 of the respective wall-to-wall
   coordinate (bilinear interpolation of the cell values and wall values).
+* ``T_profile`` -- theta(x, y=Ly/2) at the same points as ``v_profile``; the
+  ends take the wall's temperature (fixed wall) or the next cell's (adiabatic
+  wall), as the SPH probe's ``T_profile`` does.
 * ``p_th_ratio`` -- p_th/p0 (1 in the Boussinesq mode).
 """
 from __future__ import annotations
@@ -88,6 +91,21 @@ def _extended(g, q2, walls_value=0.0):
     return xs, ys, ext
 
 
+def _theta_extended(solver):
+    """theta with its wall values around it: the wall temperature of a fixed wall, the next cell's at an adiabatic one."""
+    g, walls = solver.grid, solver.case.walls
+    th2 = g.to2d(np.asarray(solver.theta))
+    xs, ys, ext = _extended(g, th2)
+    edges = {"left": (np.s_[1:-1, 0], th2[:, 0]), "right": (np.s_[1:-1, -1], th2[:, -1]),
+             "bottom": (np.s_[0, 1:-1], th2[0, :]), "top": (np.s_[-1, 1:-1], th2[-1, :])}
+    for side, (where, next_cells) in edges.items():
+        w = walls[side]
+        ext[where] = w.temperature if w.thermal == "fixed" else next_cells
+    for i, j in ((0, 0), (0, -1), (-1, 0), (-1, -1)):     # a corner: the mean of its two edge neighbours
+        ext[i, j] = 0.5 * (ext[i, j - 1 if j else 1] + ext[i - 1 if i else 1, j])
+    return xs, ys, ext
+
+
 def _line(xs, ys, ext, x=None, y=None):
     """Values on the line x = const (over ys) or y = const (over xs), linear in the crossing direction."""
     if x is not None:
@@ -116,6 +134,8 @@ def compute(solver) -> dict:
     pts = np.linspace(0.0, 1.0, PROFILE_POINTS)
     u_prof = np.interp(pts * ly, yline, u_c)
     v_prof = np.interp(pts * lx, xline, v_c)
+    xline_t, t_c = _line(*_theta_extended(solver), y=0.5 * ly)
+    t_prof = np.interp(pts * lx, xline_t, t_c)
 
     s, nu_loc = local_nusselt(solver, hot, dtheta)
     y_nmax, nu_max = _parabola_peak(s, nu_loc, int(np.argmax(nu_loc)))
@@ -136,6 +156,7 @@ def compute(solver) -> dict:
         "profile_points": pts.tolist(),
         "u_profile": u_prof.tolist(),
         "v_profile": v_prof.tolist(),
+        "T_profile": t_prof.tolist(),
         "profiles_note": f"u on x = {0.5 * lx:g} at y = profile_points*{ly:g}; "
-                         f"v on y = {0.5 * ly:g} at x = profile_points*{lx:g}; {PROFILE_POINTS} points 0..1",
+                         f"v and theta on y = {0.5 * ly:g} at x = profile_points*{lx:g}; {PROFILE_POINTS} points 0..1",
     }

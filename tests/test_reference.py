@@ -51,6 +51,17 @@ def test_ra1e3_coarse_grid_matches_de_vahl_davis(ra1e3_24):
     assert m["v_profile"][10] > 0 > m["v_profile"][90]
 
 
+def test_the_temperature_profile_meets_the_walls_and_is_centro_symmetric(ra1e3_24):
+    # theta(x, 1/2) starts at the hot wall's +1/2 and ends at the cold wall's -1/2 (fixed walls give
+    # the line its end values), and the Boussinesq cavity's steady field is centro-symmetric,
+    # theta(x, y) = -theta(1 - x, 1 - y), so on y = 1/2 the profile is odd about x = 1/2: the
+    # converged field (residual 1e-6) keeps that to round-off.
+    T = np.asarray(ra1e3_24["metrics"]["T_profile"])
+    assert T.size == 101 and T[0] == 0.5 and T[-1] == -0.5
+    assert np.max(np.abs(T + T[::-1])) < 1e-6
+    assert np.all(np.diff(T) < 0)                 # at Ra 1e3 conduction dominates: monotone from hot to cold
+
+
 def test_hot_and_cold_wall_nusselt_balance(ra1e3_24):
     # The FV scheme is conservative, so at the steady state the heat entering at the hot wall
     # leaves at the cold wall; what is left is the energy residual (tolerance 1e-6 of the
@@ -66,7 +77,7 @@ def test_result_record_has_the_documented_fields(ra1e3_24):
         assert key in r, key
     assert r["solver"] == "fipy" and r["resolution"] == 24 and r["cells"] == 576
     for key in ("nu_hot", "nu_cold", "u_max", "y_u_max", "v_max", "x_v_max", "nu_max", "nu_min",
-                "p_th_ratio", "u_profile", "v_profile", "residual_history"):
+                "p_th_ratio", "u_profile", "v_profile", "T_profile", "residual_history"):
         assert key in r["metrics"], key
     assert len(r["metrics"]["u_profile"]) == len(r["metrics"]["v_profile"]) == 101
     assert r["metrics"]["p_th_ratio"] == 1.0
