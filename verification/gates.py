@@ -6,7 +6,13 @@ A gate's value (``of``):
   checked and the worst one is reported;
 * ``order`` -- the observed order p of the metric over the three finest levels;
 * ``richardson`` -- its Richardson value; ``gci`` -- its GCI_fine
-  (``verification.studies``, Celik et al. 2008).
+  (``verification.studies``, Celik et al. 2008);
+* ``profile`` -- the largest deviation of a centreline profile at level ``at``
+  from another case's (``verification.profiles``), bounded by ``max``.
+
+A reference case is read ``of = "value"`` at the gate's own level, ``of =
+"finest"`` at its own finest level, or as its study (``richardson``, ``order``,
+``gci``).
 
 It passes when |value - reference|/|reference| <= tolerance (a gate with a
 reference value), and min <= value <= max (bounds; an error metric against an
@@ -61,14 +67,46 @@ def _reference_value(gate, runs, level):
         of = ref.get("of", "richardson")
         metric = ref.get("metric", gate.metric)
         src = f"case {ref['case']} of this suite ({metric}, {of}{'' if of != 'value' else f' at {level}'})"
-        if of == "value":
-            other = [r for r in case_runs(runs, ref["case"]) if r.level == level]
-            return (_metric(other[0], metric) if other else None), src
+        if of in ("value", "finest"):
+            other = _reference_run(runs, ref, level)
+            if of == "finest":
+                src = f"case {ref['case']} of this suite ({metric} at its finest level" + \
+                      (f", {other.level})" if other else ")")
+            return (_metric(other, metric) if other else None), src
         st = case_study(runs, ref["case"], metric)
         return (st[{"richardson": "richardson", "order": "p", "gci": "gci_fine"}[of]] if st else None), src
     if "exact" in ref:
         return None, f"exact solution: {ref['exact']}"
     return None, "bounds only"
+
+
+def _reference_run(runs, ref, level):
+    """The run of a reference case that a gate reads: at ``level`` (of = "value") or its finest."""
+    rs = case_runs(runs, ref["case"])
+    if ref.get("of") == "finest":
+        return rs[-1] if rs else None
+    other = [r for r in rs if r.level == level]
+    return other[0] if other else None
+
+
+def _profile_gate(gate, case, runs, out, rs):
+    """An ``of = "profile"`` gate: the deviation of the run at ``at`` from the reference case's run."""
+    from .profiles import deviation
+    r = rs[-1] if gate.at == "finest" else next(x for x in rs if x.level == gate.at)
+    ref = dict(gate.reference, of=gate.reference.get("of", "finest"))
+    other = _reference_run(runs, ref, r.level)
+    where = f"case {ref['case']} at " + (f"its finest level ({other.level})" if ref["of"] == "finest" and other
+                                         else f"level {other.level}" if other else "the level asked for")
+    out.update(reference_source=f"{where}, the same quantity on the same line", runs=[r.provenance()])
+    if other is None or other.source == "pending" or not other.ok:
+        out["note"] = f"reference {where}: " + ("pending" if other is not None and other.source == "pending"
+                                                else "no run" if other is None else "did not end ok")
+        return out
+    value, note = deviation(r.record, other.record, gate.metric)
+    ok, _ = _judge(gate, value, None)
+    out.update(value=value, status="pass" if ok else "fail", runs=[r.provenance(), other.provenance()],
+               note="; ".join(x for x in (out["note"], note, "stale reference record" if other.stale else "") if x))
+    return out
 
 
 def _judge(gate, value, ref_value):
@@ -107,7 +145,8 @@ def evaluate_gate(gate, case, runs) -> dict:
            "tolerance": _tolerance_text(gate), "rel_tolerance": gate.tolerance, "min": gate.min,
            "max": gate.max, "reason": gate.reason, "status": "fail", "note": "",
            "runs": [r.provenance() for r in rs]}
-    _, out["reference_source"] = _reference_value(gate, runs, rs[-1].level if rs else None)
+    if gate.of != "profile":
+        _, out["reference_source"] = _reference_value(gate, runs, rs[-1].level if rs else None)
     if any(r.source == "pending" for r in rs):
         out["status"], out["note"] = "pending", rs[0].note
         return out
@@ -118,6 +157,8 @@ def evaluate_gate(gate, case, runs) -> dict:
         return out
     if any(r.stale for r in rs):
         out["note"] = "stale record(s): computed with another code digest"
+    if gate.of == "profile":
+        return _profile_gate(gate, case, runs, out, rs)
     if gate.of == "value":
         levels = [r.level for r in rs] if gate.at == "all" else [rs[-1].level if gate.at == "finest" else gate.at]
         worst = None

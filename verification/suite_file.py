@@ -20,10 +20,12 @@ is the worked example)::
 
       [[case.gate]]
       metric = "l2_rel_error"
-      of = "value"                  # value | order | richardson | gci
+      of = "value"                  # value | order | richardson | gci | profile
       at = 80                       # a level, "finest" (default) or "all" (of = "value" only)
       reference = { exact = "..." } # or { table = "de_vahl_davis_1983", Ra = 1e4, quantity = "nu_avg" }
-                                    # or { case = "fv.x", of = "richardson" | "value" } or { value = 1.0, source = "..." }
+                                    # or { case = "fv.x", of = "richardson" | "order" | "gci" | "value" | "finest" }
+                                    # ("value": at the same level, "finest": at that case's finest level)
+                                    # or { value = 1.0, source = "..." }
       tolerance = 0.005             # |value - reference| / |reference| <= tolerance, or
       max = 0.01                    # bounds on the value itself (min = ... likewise)
       reason = "why this tolerance" # required
@@ -31,6 +33,11 @@ is the worked example)::
     [[regime]]                      # a Boussinesq-or-not map: expands into FiPy cases (verification.suite_studies)
     [[real_gas]]                    # CoolProp checks of a scene (verification.suite_studies)
     [[stability]]                   # a hard SPH case judged on its outcome and monitors (verification.suite_studies)
+
+A gate ``of = "profile"`` compares a centreline profile (``u_profile``,
+``v_profile``, ``T_profile``) with another case's, ``reference = { case = "fv.x" }``
+at that case's finest level (``verification.profiles`` defines the deviation);
+it is bounded by ``max``.
 
 Every gate must state ``reason``; a reference must name its source (a table
 row carries the source column of ``references/published/*.csv``). Bad input
@@ -46,7 +53,8 @@ from sphv_common.errors import SceneError
 from sphv_common.shipped import resolve_scene_path
 
 SUITE_DIR = Path(__file__).resolve().parent / "suites"
-GATE_KINDS = ("value", "order", "richardson", "gci")
+GATE_KINDS = ("value", "order", "richardson", "gci", "profile")
+CASE_REFERENCE_KINDS = ("richardson", "order", "gci", "value", "finest")
 REFERENCE_KINDS = ("exact", "table", "case", "value")
 
 
@@ -135,8 +143,10 @@ def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
     at = raw.get("at", "finest")
     if at not in ("finest", "all") and at not in case.levels:
         raise SceneError(f"{where}.at", f"expected 'finest', 'all' or one of the levels {case.levels}, got {at!r}")
-    if of != "value" and at != "finest":
+    if of not in ("value", "profile") and at != "finest":
         raise SceneError(f"{where}.at", f"a gate of {of!r} spans the levels; leave 'at' out")
+    if of == "profile" and at == "all":
+        raise SceneError(f"{where}.at", "a profile gate compares one level: a level or 'finest'")
     if of in ("order", "richardson", "gci") and len(case.levels) < 3:
         raise SceneError(f"{where}.of", f"{of!r} needs 3 or more levels, the case has {len(case.levels)}")
     ref = raw.get("reference")
@@ -145,8 +155,21 @@ def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
             raise SceneError(f"{where}.reference", "expected a table with one of " + ", ".join(REFERENCE_KINDS))
         if "value" in ref and "source" not in ref:
             raise SceneError(f"{where}.reference.source", "missing; a reference value names its source")
+        if "case" in ref and ref.get("of", "richardson") not in CASE_REFERENCE_KINDS:
+            raise SceneError(f"{where}.reference.of", f"expected one of {', '.join(CASE_REFERENCE_KINDS)}, "
+                                                      f"got {ref['of']!r}")
     tol = raw.get("tolerance")
     lo, hi = raw.get("min"), raw.get("max")
+    if of == "profile":
+        from .profiles import PROFILES
+        if metric not in PROFILES:
+            raise SceneError(f"{where}.metric", f"a profile gate compares one of {', '.join(PROFILES)}, got {metric!r}")
+        if ref is None or "case" not in ref or ref.get("of", "finest") not in ("finest", "value"):
+            raise SceneError(f"{where}.reference", "a profile gate compares with another case: "
+                                                   "{ case = \"...\" } (its finest level) or with of = \"value\" (the same level)")
+        if tol is not None or lo is not None or hi is None:
+            raise SceneError(f"{where}.max", "a profile gate is bounded by 'max' (the largest deviation over the "
+                                             "reference's scale); 'tolerance' and 'min' do not apply")
     if tol is not None and (ref is None or "exact" in ref):
         raise SceneError(f"{where}.tolerance", "a relative tolerance needs a reference with a value (table, case or value)")
     if tol is None and lo is None and hi is None:

@@ -10,6 +10,9 @@ is left out rather than drawn empty:
   with de Vahl Davis (1983) and the grid-converged values;
 * ``profiles`` -- FiPy centreline u(y) at x = 1/2 and v(x) at y = 1/2 on
   each grid, with de Vahl Davis' maxima;
+* ``profile_comparison`` -- for each case with ``of = "profile"`` gates: its u(y), v(x),
+  theta(x) against the reference case's at the gates' levels, with the deviation
+  (``verification.profiles``), and the hot wall's local Nu with the reference's maximum;
 * ``regime_map`` -- for each regime study (``verification.regime_map``): |d_q| against Ga = 2 epsilon,
   log-log, per metric and property law, with the 1, 2, 5 % levels and the thresholds marked; and Nu and
   p_th/p0 against Ga for FiPy Boussinesq and FiPy low Mach (constant properties, Sutherland), and the
@@ -33,6 +36,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 from .. import refvalues  # noqa: E402
 from ..gates import case_runs, case_study  # noqa: E402
@@ -172,6 +176,58 @@ def profiles(suite, runs, summary):
     fig.tight_layout()
     return {"id": "profiles", "title": "FiPy centreline profiles",
             "caption": "u(x = 1/2, y) and v(x, y = 1/2) on each grid; stars: de Vahl Davis' maxima and their positions.",
+            "png": _png(fig)}
+
+
+def profile_comparison(suite, runs, summary):
+    from ..gates import _reference_run
+    from ..profiles import _as_theta, deviation
+    pairs = []
+    for case in suite.cases:
+        g = next((g for g in case.gates if g.of == "profile"), None)
+        rs = _ok_runs(runs, case.id)
+        if g is None or not rs:
+            continue
+        r = rs[-1] if g.at == "finest" else next((x for x in rs if x.level == g.at), None)
+        other = _reference_run(runs, dict(g.reference, of=g.reference.get("of", "finest")), g.at)
+        if r is not None and other is not None and other.ok:
+            pairs.append((case, r, other))
+    if not pairs:
+        return None
+    fig, axes = plt.subplots(len(pairs), 4, figsize=(14, 3.4 * len(pairs)), squeeze=False)
+    for row, (case, r, other) in zip(axes, pairs):
+        for rec, style, peak, who in ((other.record, "k-", "k*", f"{other.case_id} at {other.level}"),
+                                      (r.record, "C1--", "C1o", f"{case.id} at {r.level}")):
+            m = rec["metrics"]
+            s_pts = m["profile_points"]
+            row[0].plot(m["u_profile"], s_pts, style, label=who)
+            row[1].plot(s_pts, m["v_profile"], style, label=who)
+            if "T_profile" in m:
+                row[2].plot(s_pts, _as_theta(rec, np.asarray(m["T_profile"])), style, label=who)
+            if "nu_local_hot" in m:
+                n = len(m["nu_local_hot"])
+                row[3].plot([(i + 0.5) / n for i in range(n)], m["nu_local_hot"], style, label=who)
+            row[3].plot([m["y_nu_max"]], [m["nu_max"]], peak, ms=8)
+        for ax, metric in zip(row[:3], ("u_profile", "v_profile", "T_profile")):
+            d, _ = deviation(r.record, other.record, metric)
+            ax.set_title(f"{metric}: max deviation {d:.2%}" if d is not None else metric, fontsize=9)
+        row[0].set_xlabel("u (kappa/L)")
+        row[0].set_ylabel("y on x = 1/2")
+        row[1].set_xlabel("x on y = 1/2")
+        row[1].set_ylabel("v (kappa/L)")
+        row[2].set_xlabel("x on y = 1/2")
+        row[2].set_ylabel("theta = (T - T_c)/(T_h - T_c)")
+        row[3].set_xlabel("position along the hot wall")
+        row[3].set_ylabel("local Nu")
+        row[3].set_title("hot wall (marker: the maximum)", fontsize=9)
+        for ax in row:
+            ax.grid(alpha=0.3)
+        row[0].legend(fontsize=7)
+    fig.tight_layout()
+    return {"id": "profile_comparison", "title": "Centreline profiles against the reference",
+            "caption": "Each case with profile gates (solid: the reference case at its finest level; dashed: the "
+                       "case at the gate's level). The deviation is max |a - b| over the reference's max |b| "
+                       "(velocities) or over T_h - T_c (temperature), verification.profiles.",
             "png": _png(fig)}
 
 
@@ -363,7 +419,7 @@ def gate_margins(suite, runs, summary):
             "png": _png(fig)}
 
 
-FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, regime_map, cost_accuracy, residuals, stability,
+FIGURES = (convergence_sph, convergence_fv, nu_vs_ra, profiles, profile_comparison, regime_map, cost_accuracy, residuals, stability,
            gate_margins)
 
 

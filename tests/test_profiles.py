@@ -1,0 +1,153 @@
+"""Profile gates (``of = "profile"``): the deviation of a centreline profile from another case's, on
+profiles whose answer is known, and the suite file's checks of such a gate."""
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from sphv_common.errors import SceneError
+from sphv_common.scene import SCENE_DIR, load_scene
+from verification.gates import evaluate_gate
+from verification.harness import Run
+from verification.profiles import deviation
+from verification.suite_file import load_suite
+
+PTS = np.linspace(0.0, 1.0, 101)
+SUITE = '''
+name = "profiles"
+[[case]]
+id = "a"
+scene = "cavity_boussinesq"
+solver = "sph"
+levels = [40]
+metrics = ["nu_hot"]
+  [[case.gate]]
+  metric = "{metric}"
+  of = "profile"
+  at = 40
+  reference = {reference}
+  {bound}
+  reason = "a test bound"
+[[case]]
+id = "b"
+scene = "cavity_boussinesq"
+solver = "fv"
+levels = [24, 64]
+metrics = ["nu_hot"]
+'''
+
+
+def _record(u, v, T, hot=0.5, cold=-0.5):
+    scene = load_scene(SCENE_DIR / "cavity_boussinesq.toml")
+    scene["domain"]["left"]["temperature"], scene["domain"]["right"]["temperature"] = hot, cold
+    return {"status": "ok", "scene": scene,
+            "metrics": {"profile_points": PTS.tolist(), "u_profile": list(u), "v_profile": list(v), "T_profile": list(T)}}
+
+
+def _fields():
+    u = 30.0 * np.sin(2 * np.pi * PTS)           # max |u| = 30
+    v = 60.0 * np.sin(2 * np.pi * PTS) ** 3
+    T = 0.5 - PTS                                 # hot +1/2 at x = 0, cold -1/2 at x = 1
+    return u, v, T
+
+
+def test_a_bump_at_one_point_is_its_height_over_the_reference_maximum():
+    u, v, T = _fields()
+    ref = _record(u, v, T)
+    bumped = u.copy()
+    bumped[37] += 0.9                              # 0.9 / 30 = 3 %
+    d, note = deviation(_record(bumped, v, T), ref, "u_profile")
+    assert d == pytest.approx(0.03, rel=1e-12)
+    assert "0.37" in note and "3.00% without the two wall points" in note
+    assert deviation(ref, ref, "v_profile")[0] == 0.0
+
+
+def test_temperature_is_compared_as_theta_of_each_runs_own_walls():
+    u, v, T = _fields()
+    ref = _record(u, v, T)                                     # walls +-1/2
+    same = _record(u, v, 300.0 + 20.0 * (1.0 - PTS), hot=320.0, cold=300.0)   # the same theta in kelvin
+    assert deviation(same, ref, "T_profile")[0] == pytest.approx(0.0, abs=1e-12)
+    warm = _record(u, v, T + 0.01)                            # 0.01 of the unit wall difference
+    assert deviation(warm, ref, "T_profile")[0] == pytest.approx(0.01, rel=1e-9)
+
+
+def test_no_deviation_where_the_profiles_cannot_be_compared():
+    u, v, T = _fields()
+    ref = _record(u, v, T)
+    other = _record(u, v, T)
+    other["metrics"]["profile_points"] = np.linspace(0.0, 1.0, 101)[::-1].tolist()
+    assert deviation(other, ref, "u_profile") == (None, "the two profiles are sampled at different points")
+    assert deviation(ref, ref, "nu_hot")[0] is None
+    del other["metrics"]["T_profile"]
+    d, note = deviation(other, ref, "T_profile")
+    assert d is None and "missing from the run's record" in note
+
+
+def _suite(tmp_path, metric="u_profile", reference='{ case = "b" }', bound="max = 0.02"):
+    path = tmp_path / "s.toml"
+    path.write_text(SUITE.format(metric=metric, reference=reference, bound=bound))
+    return load_suite(str(path))
+
+
+def _runs(case_rec, ref_recs):
+    mk = lambda cid, solver, level, rec, source="computed": Run(cid, solver, level, "h", "k", "d", record=rec,
+                                                                 source=source)
+    return [mk("a", "sph", 40, case_rec)] + [mk("b", "fv", lvl, rec) for lvl, rec in ref_recs]
+
+
+def test_a_profile_gate_reads_the_reference_at_its_finest_level(tmp_path):
+    suite = _suite(tmp_path)
+    case = suite.cases[0]
+    u, v, T = _fields()
+    coarse, fine = _record(u * 1.1, v, T), _record(u, v, T)
+    run = _record(u + 0.3, v, T)                              # 0.3 / 30 = 1 % from the fine grid
+    out = evaluate_gate(case.gates[0], case, _runs(run, [(24, coarse), (64, fine)]))
+    assert out["status"] == "pass" and out["value"] == pytest.approx(0.01, rel=1e-9)
+    assert "finest level (64)" in out["reference_source"]
+    out = evaluate_gate(case.gates[0], case, _runs(_record(u + 0.9, v, T), [(24, coarse), (64, fine)]))
+    assert out["status"] == "fail" and out["value"] == pytest.approx(0.03, rel=1e-9)
+    broken = copy.deepcopy(fine)
+    broken["status"] = "diverged"
+    out = evaluate_gate(case.gates[0], case, _runs(run, [(24, coarse), (64, broken)]))
+    assert out["status"] == "fail" and out["value"] is None and "did not end ok" in out["note"]
+
+
+def test_a_value_gate_can_read_another_case_at_its_finest_level(tmp_path):
+    path = tmp_path / "v.toml"
+    path.write_text(SUITE.format(metric="u_profile", reference='{ case = "b" }', bound="max = 0.02") + '''
+[[case]]
+id = "c"
+scene = "cavity_boussinesq"
+solver = "sph"
+levels = [40]
+metrics = ["nu_max"]
+  [[case.gate]]
+  metric = "nu_max"
+  at = 40
+  reference = { case = "b", of = "finest" }
+  tolerance = 0.03
+  reason = "a test bound"
+''')
+    suite = load_suite(str(path))
+    case = suite.cases[-1]
+    rec = lambda x: {"status": "ok", "metrics": {"nu_max": x}}
+    runs = [Run("c", "sph", 40, "h", "k", "d", record=rec(7.9)),
+            Run("b", "fv", 24, "h", "k", "d", record=rec(9.0)), Run("b", "fv", 64, "h", "k", "d", record=rec(7.8))]
+    out = evaluate_gate(case.gates[0], case, runs)
+    assert out["reference"] == 7.8 and out["status"] == "pass"
+    assert math.isclose(out["error"], 0.1 / 7.8)
+
+
+@pytest.mark.parametrize("metric, reference, bound, key, words", [
+    ("nu_hot", '{ case = "b" }', "max = 0.02", ".metric", "compares one of u_profile, v_profile, T_profile"),
+    ("u_profile", '{ table = "de_vahl_davis_1983", Ra = 1e4, quantity = "u_max" }', "max = 0.02", ".reference",
+     "compares with another case"),
+    ("u_profile", '{ case = "b", of = "richardson" }', "max = 0.02", ".reference", "compares with another case"),
+    ("u_profile", '{ case = "b" }', "tolerance = 0.02", ".max", "bounded by 'max'"),
+    ("u_profile", '{ case = "b", of = "slope" }', "max = 0.02", ".reference.of", "expected one of richardson"),
+])
+def test_a_bad_profile_gate_names_its_key(tmp_path, metric, reference, bound, key, words):
+    with pytest.raises(SceneError, match=words) as err:
+        _suite(tmp_path, metric, reference, bound)
+    assert err.value.key.endswith(key), err.value.key
