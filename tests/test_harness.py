@@ -126,6 +126,61 @@ def test_store_reuse_damage_force_and_pending(tmp_path):
     assert [r.source for r in runs4[:3]] == ["computed"] * 3
 
 
+def test_no_compute_reports_what_is_stored_and_runs_nothing(tmp_path):
+    text = TINY.format(levels=[8, 12, 16], t_end=0.01) + '''
+[[case]]
+id = "sph.conduction.again"
+scene = "conduction"
+solver = "sph"
+set = ["run.t_end=0.01"]
+levels = [16]
+metrics = ["l2_rel_error"]
+  [[case.gate]]
+  metric = "l2_rel_error"
+  at = 16
+  reference = { case = "sph.conduction", of = "value" }
+  tolerance = 1e-9
+  reason = "the same scene at the same level: the same number"
+  [[case.gate]]
+  name = "against_fine"
+  metric = "l2_rel_error"
+  at = 16
+  reference = { case = "sph.conduction.fine", of = "finest" }
+  tolerance = 0.9
+  reason = "here only to show a gate whose reference case is not computed"
+[[case]]
+id = "sph.conduction.fine"
+scene = "conduction"
+solver = "sph"
+set = ["run.t_end=0.01"]
+levels = [20]
+metrics = ["l2_rel_error"]
+'''
+    path = tmp_path / "nc.toml"
+    path.write_text(text)
+    suite = load_suite(str(path))
+    store = RunStore(tmp_path / "store")
+    logs = []
+    runs, gates = run_suite(suite, LocalExecutor(1), store, log=logs.append, compute=False)
+    assert {r.source for r in runs} == {"pending"} and not list((tmp_path / "store").rglob("*.json"))
+    assert any("1 not available, 5 not computed (--no-compute)" in s for s in logs), logs
+    assert {g["status"] for g in gates} == {"pending"}
+    assert {g["name"]: g for g in gates}["sph.conduction/l2_rel_error:order"]["note"].startswith("not computed")
+    # the tiny suite computes the conduction case at 8/12/16; the same runs (same scene, level and code)
+    # then serve both conduction cases of this suite, and nothing else is run
+    run_suite(load_suite(str(_tiny(tmp_path))), LocalExecutor(1), store, log=lambda s: None)
+    runs, gates = run_suite(suite, LocalExecutor(1), store, log=lambda s: None, compute=False)
+    assert [r.source for r in runs] == ["store"] * 3 + ["pending", "store", "pending"]
+    by = {g["name"]: g for g in gates}
+    assert by["sph.conduction/l2_rel_error:order"]["status"] == "pass"
+    same = by["sph.conduction.again/l2_rel_error:value@16"]
+    assert same["status"] == "pass" and same["error"] == 0.0
+    waits = by["sph.conduction.again/against_fine"]
+    assert waits["status"] == "pending" and waits["note"].startswith("reference case sph.conduction.fine@20: not computed")
+    proc = _sphv("verify", "--suite", str(path), "--no-compute", "--force", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2 and "--no-compute" in proc.stderr and "Traceback" not in proc.stderr
+
+
 def test_a_result_moved_past_its_tolerance_fails_and_exit_1_names_it(tmp_path):
     suite_path = _tiny(tmp_path)
     store_dir = tmp_path / "store"

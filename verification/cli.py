@@ -160,6 +160,9 @@ def _add_verify(sub):
     p.add_argument("--force", action="store_true", help="recompute every run, ignoring the store and records")
     p.add_argument("--store", default=None, help="run-store folder (default $SPHV_CACHE/store or .cache/store)")
     p.add_argument("--strict", action="store_true", help="count pending gates (solver not available) as failed")
+    p.add_argument("--no-compute", dest="no_compute", action="store_true",
+                   help="report from the store and the committed records only: a run found in neither is "
+                        "listed 'not computed' and its gates are pending (with --strict, failed)")
     p.set_defaults(func=_cmd_verify)
 
 

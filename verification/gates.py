@@ -80,6 +80,21 @@ def _reference_value(gate, runs, level):
     return None, "bounds only"
 
 
+def _pending_reference_runs(gate, runs, rs) -> list:
+    """The pending runs of the gate's reference case among those it reads (its level, its finest, or all)."""
+    ref = gate.reference or {}
+    if "case" not in ref:
+        return []
+    of = ref.get("of", "finest" if gate.of == "profile" else "richardson")
+    other = case_runs(runs, ref["case"])
+    if of == "value":
+        levels = {r.level for r in rs}
+        other = [r for r in other if r.level in levels]
+    elif of == "finest":
+        other = other[-1:]
+    return [r for r in other if r.source == "pending"]
+
+
 def _reference_run(runs, ref, level):
     """The run of a reference case that a gate reads: at ``level`` (of = "value") or its finest."""
     rs = case_runs(runs, ref["case"])
@@ -147,8 +162,11 @@ def evaluate_gate(gate, case, runs) -> dict:
            "runs": [r.provenance() for r in rs]}
     if gate.of != "profile":
         _, out["reference_source"] = _reference_value(gate, runs, rs[-1].level if rs else None)
-    if any(r.source == "pending" for r in rs):
-        out["status"], out["note"] = "pending", rs[0].note
+    pending = [r for r in rs if r.source == "pending"] + _pending_reference_runs(gate, runs, rs)
+    if pending:
+        r = pending[0]
+        out["status"] = "pending"
+        out["note"] = r.note if r.case_id == case.id else f"reference case {r.case_id}@{r.level}: {r.note}"
         return out
     bad = [r for r in rs if not r.ok]
     if bad:

@@ -103,8 +103,10 @@ def plan(suite) -> list[Run]:
     return runs
 
 
-def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = False, log=print) -> list[Run]:
-    """Fill every run's record (see the module docstring); returns ``runs``."""
+def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = False, log=print,
+            compute: bool = True) -> list[Run]:
+    """Fill every run's record (see the module docstring); returns ``runs``. ``compute=False``: a run that
+    neither the store nor the records hold is marked pending, "not computed", and nothing is run."""
     records = Records(suite.records) if suite.records else None
     todo = []
     refused: dict[str, str | None] = {}
@@ -138,10 +140,16 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
     for run in todo:
         same.setdefault(run.key, []).append(run)
     unique = [group[0] for group in same.values()]
+    refused_n = sum(r.source == "pending" for r in runs)
+    if not compute:
+        for run in todo:
+            run.source, run.note = "pending", "not computed (--no-compute: neither the store nor the records hold it)"
+        unique = []
     log(f"{len(runs)} runs: {sum(r.source == 'store' for r in runs)} from the store, "
         f"{sum(r.source == 'record' for r in runs)} from committed records, "
-        f"{sum(r.source == 'pending' for r in runs)} not available, {len(unique)} to compute"
-        + (f" ({len(todo) - len(unique)} shared by two cases)" if len(todo) > len(unique) else "")
+        f"{refused_n} not available, " + (f"{len(todo)} not computed (--no-compute)" if not compute else
+                                          f"{len(unique)} to compute")
+        + (f" ({len(todo) - len(unique)} shared by two cases)" if compute and len(todo) > len(unique) else "")
         + f" ({executor.describe()})")
     t0 = time.perf_counter()
     tasks = [(r.solver, r.scene) for r in unique]

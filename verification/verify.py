@@ -4,6 +4,11 @@ Exit status: 0 when every gate passes (pending gates included, see
 ``verification.gates``), 1 when any fails -- the last lines of the output
 name each failed gate --, 2 on bad input (an unknown suite, a bad case key), 128 + the signal's
 number when SIGINT or SIGTERM stopped it (130, 143; no report is written).
+
+``--no-compute`` writes the report from what is already stored (the run store and the suite's committed
+records) and computes nothing: a run found in neither is "not computed", and the gates that need it,
+its own case's and those that read it as their reference, are pending (failed with ``--strict``). It
+answers "where does the full suite stand" in seconds, without starting hours of runs.
 """
 from __future__ import annotations
 
@@ -19,10 +24,10 @@ from .store import RunStore
 from .suite_file import load_suite
 
 
-def run_suite(suite, executor, store: RunStore, force: bool = False, log=print):
-    """(runs, gates) of ``suite``."""
+def run_suite(suite, executor, store: RunStore, force: bool = False, log=print, compute: bool = True):
+    """(runs, gates) of ``suite``; ``compute=False``: only what the store and the records hold."""
     runs = plan(suite)
-    execute(suite, runs, executor, store, force=force, log=log)
+    execute(suite, runs, executor, store, force=force, log=log, compute=compute)
     return runs, gates_mod.evaluate(suite, runs)
 
 
@@ -31,15 +36,18 @@ def main(args) -> int:
 
     t0 = time.perf_counter()
     suite = load_suite(args.suite)
+    from sphv_common.errors import SceneError
     if args.jobs < 1:
-        from sphv_common.errors import SceneError
         raise SceneError("--jobs", f"expected an integer >= 1, got {args.jobs}")
+    if getattr(args, "no_compute", False) and args.force:
+        raise SceneError("--no-compute", "contradicts --force (which recomputes every run); give one of them")
     store = RunStore(args.store) if args.store else RunStore()
     print(f"sphv verify: suite {suite.name!r} ({suite.path}), {len(suite.cases)} cases, store {store.root}",
           flush=True)
     executor = make_executor(args.jobs, args.scheduler, threads=args.threads)
     try:
-        runs, gates = run_suite(suite, executor, store, force=args.force, log=lambda s: print(s, flush=True))
+        runs, gates = run_suite(suite, executor, store, force=args.force, log=lambda s: print(s, flush=True),
+                                compute=not getattr(args, "no_compute", False))
     except SuiteInterrupted as stop:
         print(f"sphv verify: {stop}; the suite stopped there (the finished cases are in the store: "
               f"the same command goes on from them)", flush=True)
@@ -53,7 +61,8 @@ def main(args) -> int:
     counts = summary["counts"]
     print(f"\nreport: {out / 'index.html'}  ({out / 'report.md'}, {out / 'summary.json'})")
     print(f"code version {code_version()}; {time.perf_counter() - t0:.1f} s")
-    print(f"{counts['pass']} passed, {counts['fail']} failed, {counts['pending']} pending (not available yet)")
+    print(f"{counts['pass']} passed, {counts['fail']} failed, {counts['pending']} pending (not available yet"
+          + (", or not computed: --no-compute" if getattr(args, "no_compute", False) else "") + ")")
     failed = [g for g in gates if g["status"] == "fail"]
     for g in failed:
         shown = "n/a" if g["value"] is None else f"{g['value']:.6g}"
