@@ -88,7 +88,7 @@ def _pending_reference_runs(gate, runs, rs) -> list:
     of = ref.get("of", "finest" if gate.of == "profile" else "richardson")
     other = case_runs(runs, ref["case"])
     if of == "value":
-        levels = {r.level for r in rs}
+        levels = {r.level for r in rs} if gate.at == "all" else {rs[-1].level if gate.at == "finest" else gate.at}
         other = [r for r in other if r.level in levels]
     elif of == "finest":
         other = other[-1:]
@@ -113,9 +113,8 @@ def _profile_gate(gate, case, runs, out, rs):
     where = f"case {ref['case']} at " + (f"its finest level ({other.level})" if ref["of"] == "finest" and other
                                          else f"level {other.level}" if other else "the level asked for")
     out.update(reference_source=f"{where}, the same quantity on the same line", runs=[r.provenance()])
-    if other is None or other.source == "pending" or not other.ok:
-        out["note"] = f"reference {where}: " + ("pending" if other is not None and other.source == "pending"
-                                                else "no run" if other is None else "did not end ok")
+    if other is None or not other.ok:      # (a pending reference run made the gate pending before this)
+        out["note"] = f"reference {where}: " + ("no run" if other is None else "did not end ok")
         return out
     value, note = deviation(r.record, other.record, gate.metric)
     ok, _ = _judge(gate, value, None)
