@@ -151,3 +151,14 @@ def test_a_bad_profile_gate_names_its_key(tmp_path, metric, reference, bound, ke
     with pytest.raises(SceneError, match=words) as err:
         _suite(tmp_path, metric, reference, bound)
     assert err.value.key.endswith(key), err.value.key
+
+
+def test_the_report_draws_each_case_beside_its_reference(tmp_path):
+    from verification.report.figures import profile_comparison
+    suite = _suite(tmp_path)
+    u, v, T = _fields()
+    runs = _runs(_record(u + 0.3, v, T), [(24, _record(u * 1.1, v, T)), (64, _record(u, v, T))])
+    fig = profile_comparison(suite, runs, {})
+    assert fig["id"] == "profile_comparison" and len(fig["png"]) > 1000
+    broken = _runs(_record(u, v, T), [(64, dict(_record(u, v, T), status="diverged"))])
+    assert profile_comparison(suite, broken, {}) is None        # no reference to draw against: no figure

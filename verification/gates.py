@@ -68,7 +68,7 @@ def _reference_value(gate, runs, level):
         metric = ref.get("metric", gate.metric)
         src = f"case {ref['case']} of this suite ({metric}, {of}{'' if of != 'value' else f' at {level}'})"
         if of in ("value", "finest"):
-            other = _reference_run(runs, ref, level)
+            other = reference_run(runs, ref, level)
             if of == "finest":
                 src = f"case {ref['case']} of this suite ({metric} at its finest level" + \
                       (f", {other.level})" if other else ")")
@@ -95,7 +95,7 @@ def _pending_reference_runs(gate, runs, rs) -> list:
     return [r for r in other if r.source == "pending"]
 
 
-def _reference_run(runs, ref, level):
+def reference_run(runs, ref, level):
     """The run of a reference case that a gate reads: at ``level`` (of = "value") or its finest."""
     rs = case_runs(runs, ref["case"])
     if ref.get("of") == "finest":
@@ -109,7 +109,7 @@ def _profile_gate(gate, case, runs, out, rs):
     from .profiles import deviation
     r = rs[-1] if gate.at == "finest" else next(x for x in rs if x.level == gate.at)
     ref = dict(gate.reference, of=gate.reference.get("of", "finest"))
-    other = _reference_run(runs, ref, r.level)
+    other = reference_run(runs, ref, r.level)
     where = f"case {ref['case']} at " + (f"its finest level ({other.level})" if ref["of"] == "finest" and other
                                          else f"level {other.level}" if other else "the level asked for")
     out.update(reference_source=f"{where}, the same quantity on the same line", runs=[r.provenance()])

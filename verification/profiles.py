@@ -35,7 +35,7 @@ def _wall_theta(record: dict):
     return max(fixed), min(fixed)
 
 
-def _as_theta(record: dict, values: np.ndarray) -> np.ndarray:
+def as_theta(record: dict, values: np.ndarray) -> np.ndarray:
     t_hot, t_cold = _wall_theta(record)
     return (values - t_cold) / (t_hot - t_cold)
 
@@ -53,7 +53,7 @@ def deviation(record: dict, reference: dict, metric: str) -> tuple[float | None,
         return None, "the two profiles are sampled at different points"
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if metric == "T_profile":
-        diff = np.abs(_as_theta(record, a) - _as_theta(reference, b))
+        diff = np.abs(as_theta(record, a) - as_theta(reference, b))
     else:
         scale = float(np.max(np.abs(b)))
         if scale == 0.0:

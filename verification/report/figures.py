@@ -180,17 +180,17 @@ def profiles(suite, runs, summary):
 
 
 def profile_comparison(suite, runs, summary):
-    from ..gates import _reference_run
-    from ..profiles import _as_theta, deviation
-    pairs = []
+    from ..gates import reference_run
+    from ..profiles import as_theta, deviation
+    pairs = []    # (case, its run at the gate's level, the reference case's run)
     for case in suite.cases:
         g = next((g for g in case.gates if g.of == "profile"), None)
         rs = _ok_runs(runs, case.id)
         if g is None or not rs:
             continue
         r = rs[-1] if g.at == "finest" else next((x for x in rs if x.level == g.at), None)
-        other = _reference_run(runs, dict(g.reference, of=g.reference.get("of", "finest")), g.at)
-        if r is not None and other is not None and other.ok:
+        other = reference_run(runs, dict(g.reference, of=g.reference.get("of", "finest")), r.level) if r else None
+        if other is not None and other.ok:
             pairs.append((case, r, other))
     if not pairs:
         return None
@@ -203,11 +203,12 @@ def profile_comparison(suite, runs, summary):
             row[0].plot(m["u_profile"], s_pts, style, label=who)
             row[1].plot(s_pts, m["v_profile"], style, label=who)
             if "T_profile" in m:
-                row[2].plot(s_pts, _as_theta(rec, np.asarray(m["T_profile"])), style, label=who)
+                row[2].plot(s_pts, as_theta(rec, np.asarray(m["T_profile"])), style, label=who)
             if "nu_local_hot" in m:
                 n = len(m["nu_local_hot"])
                 row[3].plot([(i + 0.5) / n for i in range(n)], m["nu_local_hot"], style, label=who)
-            row[3].plot([m["y_nu_max"]], [m["nu_max"]], peak, ms=8)
+            if "nu_max" in m and "y_nu_max" in m:
+                row[3].plot([m["y_nu_max"]], [m["nu_max"]], peak, ms=8)
         for ax, metric in zip(row[:3], ("u_profile", "v_profile", "T_profile")):
             d, _ = deviation(r.record, other.record, metric)
             ax.set_title(f"{metric}: max deviation {d:.2%}" if d is not None else metric, fontsize=9)
