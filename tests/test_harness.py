@@ -320,21 +320,56 @@ def test_committed_records_fresh_then_stale_when_the_digest_changes(tmp_path):
     assert json.loads(recs[0].read_text())["record"]["harness"]["digest"] != "sph-0000000000000000"
 
 
+def _stored(store_dir, case_id, level):
+    """The record a subprocess stored for ``case_id`` at ``level`` (its key carries that process's digest)."""
+    store = RunStore(store_dir)
+    found = [rec for p in store_dir.rglob("*.json") if (rec := store.get(p.stem)[0]) is not None
+             and rec["harness"]["case"] == case_id and rec["harness"]["level"] == level]
+    assert len(found) == 1, found
+    return found[0]
+
+
 def test_sigterm_stops_the_suite_not_only_the_case_it_reaches(tmp_path):
     """SIGTERM during a case ends that case "interrupted" and then the whole suite, exit 143; the later
-    cases are not started (before, the suite went on to the next case with the signal spent)."""
-    suite_path = _tiny(tmp_path, levels=(8, 60, 64), t_end=2.0)
+    cases are not started (before, the suite went on to the next case with the signal spent). The
+    interrupted case leaves its checkpoint in its scratch folder, and the same command resumes it: its
+    result equals an uninterrupted run's bit for bit (1 thread), and the scratch folder is gone after."""
+    suite_path = _tiny(tmp_path, levels=(8, 40, 44), t_end=0.5)
     store_dir = tmp_path / "store"
     args = [sys.executable, "-m", "verification", "verify", "--suite", str(suite_path), "--out", str(tmp_path / "o"),
             "--store", str(store_dir)]
-    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1")
+    # strict IEEE sums (SPHV_FASTMATH=0): under fast-math two processes may order a sum differently, so three
+    # uninterrupted runs of this suite in three processes gave l2_rel_error ...2621525, ...262123, ...2621525
+    env = dict(os.environ, PYTHONPATH=str(ROOT), NUMBA_NUM_THREADS="1", SPHV_CACHE=str(tmp_path / "cache"),
+               SPHV_FASTMATH="0")
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, cwd=ROOT)
     deadline = time.time() + 120
     while time.time() < deadline and not [p for p in store_dir.rglob("*.json") if not p.name.startswith(".")]:
         time.sleep(0.02)
-    time.sleep(3.0)          # level 8 is stored; level 60 (its passes compiled and cached by level 8) is stepping
+    time.sleep(2.0)          # level 8 is stored; level 40 (its passes compiled and cached by level 8) is stepping
+                             # (about 6 s of stepping on this machine's free core, 10 s with both busy)
     proc.send_signal(signal.SIGTERM)
     out, _ = proc.communicate(timeout=60)
     assert proc.returncode == 128 + signal.SIGTERM, out
-    assert "sph.conduction@60: interrupted: SIGTERM" in out and "the suite stopped there" in out, out
-    assert "@64" not in out, out
+    assert "sph.conduction@40: interrupted: SIGTERM" in out and "the suite stopped there" in out, out
+    assert "@44" not in out, out
+    work = list((tmp_path / "cache" / "sph-work").iterdir())
+    assert len(work) == 1 and (work[0] / "checkpoint.npz").exists()
+    shorter = tmp_path / "shorter" / "tiny.toml"         # the runs at 8 and 40, a cheap 6 for the order gate; 44 left out, to save time
+    shorter.parent.mkdir()
+    shorter.write_text(suite_path.read_text().replace("levels = [8, 40, 44]", "levels = [6, 8, 40]"))
+    again = subprocess.run([*args[:5], str(shorter), *args[6:]], capture_output=True, text=True, env=env, cwd=ROOT,
+                           timeout=300)
+    assert again.returncode in (0, 1), again.stdout + again.stderr
+    assert "2 to compute" in again.stdout and "sph.conduction@40: ok" in again.stdout, again.stdout
+    assert not list((tmp_path / "cache" / "sph-work").iterdir())
+    resumed = _stored(store_dir, "sph.conduction", 40)
+    assert resumed["resumed_from_t"] > 0
+    # the same run uninterrupted, in a process started as the suite's were (NUMBA_NUM_THREADS=1 at import:
+    # one started with 2 and set to 1 thread differs in the last digit, README "Threads")
+    fresh = subprocess.run([*args[:5], str(shorter), "--out", str(tmp_path / "o2"), "--store", str(tmp_path / "store2"),
+                            "--force"], capture_output=True, text=True, env=env, cwd=ROOT, timeout=300)
+    assert fresh.returncode in (0, 1), fresh.stdout + fresh.stderr
+    whole = _stored(tmp_path / "store2", "sph.conduction", 40)
+    assert whole["resumed_from_t"] is None and whole["steps"] == resumed["steps"]
+    assert whole["metrics"] == resumed["metrics"]          # bit for bit, not within a tolerance

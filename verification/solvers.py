@@ -14,7 +14,9 @@ more entry. Each entry gives:
 * ``refuses(scene)`` -- None, or why this solver cannot run the scene yet
   (the case is then reported "not available: <reason>");
 * ``compute(scene, threads, use_cache)`` -- the result record, i.e.
-  result.json without snapshots;
+  result.json without snapshots (an SPH run stopped by SIGINT or SIGTERM leaves
+  its checkpoint in a scratch folder, and the next computation of the same
+  scene with the same code resumes from it: :func:`work_dir`);
 * ``reads`` -- the parts of a resolved scene that decide the solver's numbers
   (:meth:`Solver.scene_hash` hashes only these): the FV reference reads no SPH
   numerics and no run control, the SPH core no ``reference`` table, and neither
@@ -25,7 +27,9 @@ from __future__ import annotations
 import hashlib
 import importlib
 import json
+import os
 import resource
+import shutil
 import time
 from dataclasses import dataclass
 from functools import lru_cache
@@ -108,15 +112,35 @@ def refuses(scene: dict) -> str | None:
     return None
 
 
+def work_dir(scene: dict) -> Path:
+    """The scratch folder of one harness run of ``scene``: ``$SPHV_CACHE/sph-work/<digest>-<scene hash>``
+    (``.cache/sph-work/...`` without SPHV_CACHE), on the machine that runs it.
+
+    ``sph_core.run`` writes its checkpoint there when SIGINT or SIGTERM stops it (and at
+    ``run.checkpoint_every``, if the scene sets it), and resumes from it when the same scene is
+    computed again with the same code (a resumed run ends bit for bit where an uninterrupted one does,
+    with 1 thread); the folder is removed once the run has a result. A long case of the full suite
+    stopped with Ctrl-C then loses only the step it was in."""
+    from sphv_common.provenance import scene_hash
+    env = os.environ.get("SPHV_CACHE")
+    root = Path(env) if env else HERE.parent / ".cache"
+    return root / "sph-work" / f"{digest()}-{scene_hash(scene)[:16]}"
+
+
 def compute(scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
-    """Run the scene with ``sph_core.run`` (no snapshots) and add the case's metrics."""
+    """Run the scene with ``sph_core.run`` in its :func:`work_dir` and add the case's metrics.
+
+    ``use_cache=False`` (``--force``) starts afresh instead of resuming."""
     from sph_core import run
 
     from . import metrics
 
     t0 = time.perf_counter()
-    outcome = run(scene, threads=threads)
+    work = work_dir(scene)
+    outcome = run(scene, out_dir=work, threads=threads, resume=use_cache)
     res = outcome.result
+    if outcome.signal is None:          # a result: the checkpoint has served its purpose
+        shutil.rmtree(work, ignore_errors=True)
     res["metrics"] = metrics.compute(scene, outcome.fields, res)
     res["total_s"] = time.perf_counter() - t0
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
