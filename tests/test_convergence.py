@@ -56,3 +56,37 @@ def test_oscillatory_and_degenerate_sequences_are_flagged():
     assert math.isnan(res.p) and "undefined" in res.note
     with pytest.raises(ValueError):
         observed_order(1.0, 1.1, 1.3, 1.0, 2.0)
+
+
+def test_a_gate_on_a_sequence_outside_the_asymptotic_range_fails_whatever_its_number():
+    """The SPH cavity at Ra 1e5, 50 / 100 / 200 per side (the full suite's records): the change grows
+    from +0.0052 to +0.031 under refinement, Celik's |.| still returns p = 2.56 and an "extrapolated"
+    4.5344, 0.27 % from 4.522, inside the gate's 0.5 %; the gate fails, and so does a gate that takes such
+    a study as its reference. A converging sequence with the same reference passes."""
+    from types import SimpleNamespace
+
+    from verification.gates import evaluate_gate
+    from verification.harness import Run
+    from verification.studies import study
+
+    divergent = [4.491859365495757, 4.497103343253891, 4.528106314496311]
+    st = study([50, 100, 200], divergent)
+    assert not st["asymptotic"] and abs(st["richardson"] - 4.522) / 4.522 < 0.005
+    assert study([50, 100, 200], [4.40, 4.50, 4.515])["asymptotic"]
+    assert not gci(1.0, 1.0, 1.2, 2.0, 2.0).asymptotic and gci(1.0, 1.1, 0.95, 2.0, 2.0).asymptotic   # oscillatory: reported
+
+    def judged(values, case="c", reference=None, of="richardson"):
+        gate = SimpleNamespace(name="c/nu_hot:richardson", metric="nu_hot", of=of, at="finest", reason="test",
+                               reference=reference or {"value": 4.522, "source": "test"}, tolerance=0.005,
+                               min=None, max=None)
+        runs = [Run(cid, "sph", lv, "h", "k", "d", record={"status": "ok", "metrics": {"nu_hot": v}})
+                for cid, vals in values.items() for lv, v in zip((50, 100, 200), vals)]
+        return evaluate_gate(gate, SimpleNamespace(id=case, solver="sph"), runs)
+
+    out = judged({"c": divergent})
+    assert out["status"] == "fail" and "divergent" in out["note"]
+    assert judged({"c": [4.40, 4.50, 4.515]})["status"] == "pass"
+    # a value gate whose reference is the divergent case's Richardson value has no reference value
+    ref = {"case": "r", "of": "richardson"}
+    out = judged({"c": [4.53, 4.53, 4.53], "r": divergent}, reference=ref, of="value")
+    assert out["status"] == "fail" and out["reference"] is None and "asymptotic" in out["reference_source"]

@@ -45,6 +45,9 @@ class GCIResult:
     s: int
     iterations: int
     note: str = ""
+    asymptotic: bool = True
+    """False when the three values cannot give an order (two equal, the change growing under
+    refinement, the order iteration unsettled): p and phi_ext are then no result, only numbers."""
 
 
 def representative_h(cells: float, volume: float = 1.0, dim: int = 2) -> float:
@@ -83,7 +86,7 @@ def gci(phi1: float, phi2: float, phi3: float, r21: float, r32: float, fs: float
     if math.isnan(p):
         note.append("two solutions equal: order undefined")
         return GCIResult(math.nan, phi1, abs((phi1 - phi2) / phi1) if phi1 else math.nan,
-                         math.nan, math.nan, r21, r32, s, it, "; ".join(note))
+                         math.nan, math.nan, r21, r32, s, it, "; ".join(note), asymptotic=False)
     if s < 0:
         note.append("oscillatory convergence (s < 0)")
     if abs(phi2 - phi1) > abs(phi3 - phi2) and abs(r21 - r32) < 1e-9:
@@ -97,7 +100,8 @@ def gci(phi1: float, phi2: float, phi3: float, r21: float, r32: float, fs: float
     phi_ext = (rp * phi1 - phi2) / (rp - 1.0)
     e_a = abs((phi1 - phi2) / phi1)
     e_ext = abs((phi_ext - phi1) / phi_ext)
-    return GCIResult(p, phi_ext, e_a, e_ext, fs * e_a / (rp - 1.0), r21, r32, s, it, "; ".join(note))
+    asymptotic = not any(n.startswith(("divergent", "order iteration")) for n in note)
+    return GCIResult(p, phi_ext, e_a, e_ext, fs * e_a / (rp - 1.0), r21, r32, s, it, "; ".join(note), asymptotic)
 
 
 def gci_from_grids(values: list[float], sizes: list[float]) -> GCIResult:

@@ -6,7 +6,12 @@ A gate's value (``of``):
   checked and the worst one is reported;
 * ``order`` -- the observed order p of the metric over the three finest levels;
 * ``richardson`` -- its Richardson value; ``gci`` -- its GCI_fine
-  (``verification.studies``, Celik et al. 2008);
+  (``verification.studies``, Celik et al. 2008); these fail whatever the
+  number when the three levels are not in the asymptotic range (the change
+  grows under refinement, or the order does not settle: the formula still
+  returns a p from |.|, and a value that happens to land near the reference
+  would otherwise pass; oscillatory convergence is gated as Celik et al.
+  report it, with its note);
 * ``profile`` -- the largest deviation of a centreline profile at level ``at``
   from another case's (``verification.profiles``), bounded by ``max``.
 
@@ -74,6 +79,8 @@ def _reference_value(gate, runs, level):
                       (f", {other.level})" if other else ")")
             return (_metric(other, metric) if other else None), src
         st = case_study(runs, ref["case"], metric)
+        if st and not st["asymptotic"]:     # no reference value to compare with (see the module docstring)
+            return None, src + f"; not in the asymptotic range: {st['note']}"
         return (st[{"richardson": "richardson", "order": "p", "gci": "gci_fine"}[of]] if st else None), src
     if "exact" in ref:
         return None, f"exact solution: {ref['exact']}"
@@ -201,6 +208,7 @@ def evaluate_gate(gate, case, runs) -> dict:
     value = {"order": st["p"], "richardson": st["richardson"], "gci": st["gci_fine"]}[gate.of]
     ref_value, _ = _reference_value(gate, runs, None)
     ok, err = _judge(gate, value, ref_value)
+    ok = ok and st["asymptotic"]        # a sequence outside the asymptotic range gives no order to gate
     out.update(value=value, reference=ref_value, error=err, status="pass" if ok else "fail",
                note="; ".join(x for x in (out["note"], st["note"]) if x))
     return out

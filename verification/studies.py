@@ -23,4 +23,5 @@ def study(levels: list[int], values: list[float]) -> dict | None:
     pairs = sorted(pairs)[-3:]
     g = gci_from_grids([v for _, v in pairs], [1.0 / lv for lv, _ in pairs])
     return {"levels": [lv for lv, _ in pairs], "values": [v for _, v in pairs], "p": g.p,
-            "richardson": g.phi_ext, "gci_fine": g.gci_fine, "e_a": g.e_a, "note": g.note}
+            "richardson": g.phi_ext, "gci_fine": g.gci_fine, "e_a": g.e_a, "note": g.note,
+            "asymptotic": g.asymptotic}
