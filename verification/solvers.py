@@ -118,8 +118,9 @@ def work_dir(scene: dict) -> Path:
 
     ``sph_core.run`` writes its checkpoint there when SIGINT or SIGTERM stops it (and at
     ``run.checkpoint_every``, if the scene sets it), and resumes from it when the same scene is
-    computed again with the same code (a resumed run ends bit for bit where an uninterrupted one does,
-    with 1 thread); the folder is removed once the run has a result. A long case of the full suite
+    computed again with the same code (the resumed run ends bit for bit where an uninterrupted one
+    does with strict IEEE sums, ``SPHV_FASTMATH=0``; under fast-math two processes may differ in the
+    last digits, README "Threads"); the folder is removed once the run has a result. A long case of the full suite
     stopped with Ctrl-C then loses only the step it was in."""
     from sphv_common.provenance import scene_hash
     env = os.environ.get("SPHV_CACHE")
