@@ -16,9 +16,9 @@ temperature), so T is compared as theta of each run's own wall temperatures,
 whose scale, the hot-to-cold difference, is 1.
 
 The two end points lie on the walls, where the FiPy profile takes the wall's
-value and the SPH probe fits its fluid neighbours linearly (``sph_core.probe``, ``sph_core.diagnostics.sample``);
-they count, as the issue asks, and the note also gives the largest deviation
-over the 99 interior points.
+value and the SPH probe fits its fluid neighbours linearly (``sph_core.probe``,
+``sph_core.diagnostics.sample``); they count, as the issue asks, and the note
+also gives the largest deviation over the 99 interior points.
 """
 from __future__ import annotations
 
@@ -32,10 +32,13 @@ def _wall_theta(record: dict):
     dom = record["scene"]["domain"]
     fixed = [float(dom[s]["temperature"]) for s in ("left", "right", "bottom", "top")
              if dom[s].get("kind") == "wall" and dom[s].get("thermal") == "fixed"]
+    if len(fixed) < 2 or max(fixed) == min(fixed):
+        raise ValueError("the scene has no hot and cold fixed-temperature walls")
     return max(fixed), min(fixed)
 
 
 def as_theta(record: dict, values: np.ndarray) -> np.ndarray:
+    """theta = (T - T_c) / (T_h - T_c) from the record's own wall temperatures."""
     t_hot, t_cold = _wall_theta(record)
     return (values - t_cold) / (t_hot - t_cold)
 
@@ -53,7 +56,10 @@ def deviation(record: dict, reference: dict, metric: str) -> tuple[float | None,
         return None, "the two profiles are sampled at different points"
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if metric == "T_profile":
-        diff = np.abs(as_theta(record, a) - as_theta(reference, b))
+        try:
+            diff = np.abs(as_theta(record, a) - as_theta(reference, b))
+        except ValueError as err:
+            return None, str(err)
     else:
         scale = float(np.max(np.abs(b)))
         if scale == 0.0:
