@@ -202,8 +202,10 @@ def profile_comparison(suite, runs, summary):
             s_pts = m["profile_points"]
             row[0].plot(m["u_profile"], s_pts, style, label=who)
             row[1].plot(s_pts, m["v_profile"], style, label=who)
-            if "T_profile" in m:
+            try:
                 row[2].plot(s_pts, as_theta(rec, np.asarray(m["T_profile"])), style, label=who)
+            except (KeyError, ValueError):      # no T profile, or no hot and cold wall to scale it by
+                pass
             if "nu_local_hot" in m:
                 n = len(m["nu_local_hot"])
                 row[3].plot([(i + 0.5) / n for i in range(n)], m["nu_local_hot"], style, label=who)
