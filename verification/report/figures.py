@@ -210,7 +210,7 @@ def profile_comparison(suite, runs, summary):
                 n = len(m["nu_local_hot"])
                 row[3].plot([(i + 0.5) / n for i in range(n)], m["nu_local_hot"], style, label=who)
             if "nu_max" in m and "y_nu_max" in m:
-                row[3].plot([m["y_nu_max"]], [m["nu_max"]], peak, ms=8)
+                row[3].plot([m["y_nu_max"]], [m["nu_max"]], peak, ms=11 if peak == "k*" else 6, zorder=3)
         for ax, metric in zip(row[:3], ("u_profile", "v_profile", "T_profile")):
             d, _ = deviation(r.record, other.record, metric)
             ax.set_title(f"{metric}: max deviation {d:.2%}" if d is not None else metric, fontsize=9)
