@@ -92,7 +92,7 @@ def _pending_reference_runs(gate, runs, rs) -> list:
     ref = gate.reference or {}
     if "case" not in ref:
         return []
-    of = ref.get("of", "finest" if gate.of == "profile" else "richardson")
+    of = ref.get("of", "richardson")          # a profile gate's is set when the suite is read
     other = case_runs(runs, ref["case"])
     if of == "value":
         levels = {r.level for r in rs} if gate.at == "all" else {rs[-1].level if gate.at == "finest" else gate.at}
@@ -115,7 +115,7 @@ def _profile_gate(gate, case, runs, out, rs):
     """An ``of = "profile"`` gate: the deviation of the run at ``at`` from the reference case's run."""
     from .profiles import deviation
     r = rs[-1] if gate.at == "finest" else next(x for x in rs if x.level == gate.at)
-    ref = dict(gate.reference, of=gate.reference.get("of", "finest"))
+    ref = gate.reference
     other = reference_run(runs, ref, r.level)
     where = f"case {ref['case']} at " + (f"its finest level ({other.level})" if ref["of"] == "finest" and other
                                          else f"level {other.level}" if other else "the level asked for")

@@ -170,6 +170,7 @@ def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
         if tol is not None or lo is not None or hi is None:
             raise SceneError(f"{where}.max", "a profile gate is bounded by 'max' (the largest deviation over the "
                                              "reference's scale); 'tolerance' and 'min' do not apply")
+        ref = dict(ref, of=ref.get("of", "finest"))       # a profile gate reads its reference case's finest level
     if tol is not None and (ref is None or "exact" in ref):
         raise SceneError(f"{where}.tolerance", "a relative tolerance needs a reference with a value (table, case or value)")
     if tol is None and lo is None and hi is None:

@@ -189,7 +189,7 @@ def profile_comparison(suite, runs, summary):
         if g is None or not rs:
             continue
         r = rs[-1] if g.at == "finest" else next((x for x in rs if x.level == g.at), None)
-        other = reference_run(runs, dict(g.reference, of=g.reference.get("of", "finest")), r.level) if r else None
+        other = reference_run(runs, g.reference, r.level) if r else None
         if other is not None and other.ok:
             pairs.append((case, r, other))
     if not pairs:
