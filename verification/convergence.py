@@ -83,6 +83,7 @@ def gci(phi1: float, phi2: float, phi3: float, r21: float, r32: float, fs: float
     """Celik et al. (2008) three-grid analysis: p, Richardson value, errors and GCI_fine^21."""
     p, s, it = observed_order(phi1, phi2, phi3, r21, r32)
     note = []
+    asymptotic = True
     if math.isnan(p):
         note.append("two solutions equal: order undefined")
         return GCIResult(math.nan, phi1, abs((phi1 - phi2) / phi1) if phi1 else math.nan,
@@ -94,13 +95,14 @@ def gci(phi1: float, phi2: float, phi3: float, r21: float, r32: float, fs: float
         # eq. 3a would still return a positive p and an "extrapolated" value on the wrong side
         note.append("divergent: the change grew under refinement (|eps21| > |eps32|); not in the asymptotic "
                     "range, so p and the extrapolation say nothing")
+        asymptotic = False
     if it >= 500:
         note.append("order iteration did not settle")
+        asymptotic = False
     rp = r21 ** p
     phi_ext = (rp * phi1 - phi2) / (rp - 1.0)
     e_a = abs((phi1 - phi2) / phi1)
     e_ext = abs((phi_ext - phi1) / phi_ext)
-    asymptotic = not any(n.startswith(("divergent", "order iteration")) for n in note)
     return GCIResult(p, phi_ext, e_a, e_ext, fs * e_a / (rp - 1.0), r21, r32, s, it, "; ".join(note), asymptotic)
 
 
