@@ -2,6 +2,9 @@
 histories whose answer is known, and two real coarse cases through the harness and its store."""
 from __future__ import annotations
 
+import math
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -98,6 +101,20 @@ def test_the_time_to_steady_state_and_the_verdicts_on_known_histories(tmp_path):
     assert outcome(stops.stability[0], stops.case("stability.x"), _run(stops, mach, 7.0))["verdict"] == "fail"
     row = outcome(stops.stability[0], stops.case("stability.x"), _run(stops, "ok", 40.0))
     assert row["verdict"] == "fail" and "out of date" in row["note"]
+    assert "run.checkpoint_every = 0" in outcome(stops.stability[0], stops.case("stability.x"),
+                                                 _run(stops, trip, 7.0))["note"]
+
+    # a case that checkpoints must keep its last good checkpoint when it stops past the first one
+    ck = _suite(tmp_path, 'expect = "stops"\nmonitor = "density"\nwhy = "beyond it"',
+                '"run.t_end=40", "run.checkpoint_every=2"')
+    lost = _run(ck, trip, 7.0)
+    row = outcome(ck.stability[0], ck.case("stability.x"), lost)
+    assert row["verdict"] == "fail" and "no checkpoint was kept" in row["note"]
+    lost[0].record["kept_checkpoint"] = {"path": "/somewhere", "t": 6.0}
+    row = outcome(ck.stability[0], ck.case("stability.x"), lost)
+    assert row["verdict"] == "pass" and "(t = 6) kept in /somewhere" in row["note"]
+    early = outcome(ck.stability[0], ck.case("stability.x"), _run(ck, trip.replace("t = 7", "t = 1.5"), 1.5))
+    assert early["verdict"] == "pass" and "before the first" in early["note"]
 
 
 REAL = '''
@@ -105,7 +122,7 @@ name = "stab-real"
 [[stability]]
 id = "stability.on_purpose"
 scene = "cavity_boussinesq"
-set = ["fluid.Ra=1e4", "numerics.c0_factor=1", "run.t_end=20"]
+set = ["fluid.Ra=1e4", "numerics.c0_factor=1", "run.t_end=20", "run.checkpoint_every=0.5"]
 level = 12
 expect = "stops"
 monitor = "density"
@@ -120,11 +137,15 @@ why = "a disordered start"
 '''
 
 
-def test_coarse_hard_cases_through_the_harness_and_a_tripped_run_is_stored(tmp_path):
+def test_coarse_hard_cases_through_the_harness_and_a_tripped_run_is_stored(tmp_path, monkeypatch):
     """Issue #11 in ``make test`` at coarse resolution: a sound speed of U_b stops on the density monitor
     (the study passes: it expects that), a start jittered by 0.2 dx runs bounded with every monitor
     green, and each gate says so; the tripped run is a complete result, stored like an "ok" one, so the
-    second run of the suite computes nothing."""
+    second run of the suite computes nothing; its last good checkpoint (it checkpoints every 0.5 and
+    trips at t = 1.24) is kept, named in the record and the verdict, and readable, while the run that
+    ended well leaves no folder behind."""
+    from sph_core.output import read_checkpoint
+    monkeypatch.setenv("SPHV_CACHE", str(tmp_path / "cache"))
     path = tmp_path / "real.toml"
     path.write_text(REAL)
     suite = load_suite(str(path))
@@ -137,6 +158,14 @@ def test_coarse_hard_cases_through_the_harness_and_a_tripped_run_is_stored(tmp_p
     assert trip.record["status"].startswith("monitor: density:")
     hist = trip.record["history"]
     assert len(hist["max_density_error"]) == len(hist["t"]) >= 1
+    kept = trip.record["kept_checkpoint"]
+    assert kept is not None and 0.5 <= kept["t"] < trip.record["t_end"]
+    assert kept["t"] == pytest.approx(0.5 * math.floor(trip.record["t_end"] / 0.5), rel=1e-9)
+    fields, meta = read_checkpoint(Path(kept["path"]))
+    assert meta["t"] == kept["t"] and fields["x"].size > 0
+    assert f"t = {kept['t']:.4g}) kept in" in by["stability.on_purpose/outcome"]["note"]
+    assert not (tmp_path / "cache" / "sph-work").exists() or not any((tmp_path / "cache" / "sph-work").iterdir())
+    assert [p.name for p in (tmp_path / "cache" / "sph-kept").iterdir()] == [Path(kept["path"]).name]
     lines = []
     again, _ = run_suite(suite, LocalExecutor(1), store, log=lines.append)
     assert "2 from the store" in lines[0] and "0 to compute" in lines[0], lines[0]

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
-from sphv_common.errors import SceneError
+from sphv_common.errors import DamagedFile, SceneError
 
 HERE = Path(__file__).resolve().parent
 
@@ -120,12 +120,28 @@ def work_dir(scene: dict) -> Path:
     ``run.checkpoint_every``, if the scene sets it), and resumes from it when the same scene is
     computed again with the same code (the resumed run ends bit for bit where an uninterrupted one
     does with strict IEEE sums, ``SPHV_FASTMATH=0``; under fast-math two processes may differ in the
-    last digits, README "Threads"); the folder is removed once the run has a result. A long case of the full suite
+    last digits, README "Threads"); the folder is removed once the run has a result, except that of a
+    run a monitor stopped, which :func:`compute` moves to :func:`kept_dir`. A long case of the full suite
     stopped with Ctrl-C then loses only the step it was in."""
-    from sphv_common.provenance import scene_hash
+    return _cache_root() / "sph-work" / _run_name(scene)
+
+
+def kept_dir(scene: dict) -> Path:
+    """Where the last good checkpoint of a harness run that a monitor (or a non-finite state) stopped is
+    kept: ``$SPHV_CACHE/sph-kept/<digest>-<scene hash>``, the scratch folder moved there whole, so that
+    ``sphv run`` of the same scene with ``--out`` that folder resumes from it. Only a scene that sets
+    ``run.checkpoint_every`` has one to keep (the runner writes none before the end otherwise)."""
+    return _cache_root() / "sph-kept" / _run_name(scene)
+
+
+def _cache_root() -> Path:
     env = os.environ.get("SPHV_CACHE")
-    root = Path(env) if env else HERE.parent / ".cache"
-    return root / "sph-work" / f"{digest()}-{scene_hash(scene)[:16]}"
+    return Path(env) if env else HERE.parent / ".cache"
+
+
+def _run_name(scene: dict) -> str:
+    from sphv_common.provenance import scene_hash
+    return f"{digest()}-{scene_hash(scene)[:16]}"
 
 
 def compute(scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
@@ -140,12 +156,33 @@ def compute(scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
     work = work_dir(scene)
     outcome = run(scene, out_dir=work, threads=threads, resume=use_cache)
     res = outcome.result
-    if outcome.signal is None:          # a result: the checkpoint has served its purpose
+    if outcome.signal is None:          # a result: the checkpoint has served its purpose, unless the run tripped
+        res["kept_checkpoint"] = _keep_if_tripped(scene, work, res["status"])
         shutil.rmtree(work, ignore_errors=True)
     res["metrics"] = metrics.compute(scene, outcome.fields, res)
     res["total_s"] = time.perf_counter() - t0
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return json.loads(json.dumps(res, default=_plain))
+
+
+def _keep_if_tripped(scene: dict, work: Path, status: str) -> dict | None:
+    """Move the scratch folder of a run stopped by a monitor or a non-finite state to :func:`kept_dir`
+    (replacing an older one) when it holds a checkpoint; return {"path", "t"} of what was kept, or None.
+    The runner never writes the failing state over its last good checkpoint (``sph_core.runner``)."""
+    from sph_core.output import read_checkpoint
+    if not status.startswith(("monitor:", "nan:")):
+        return None
+    try:
+        found = read_checkpoint(work)
+    except DamagedFile:                 # a damaged checkpoint is not worth keeping
+        return None
+    if found is None:
+        return None
+    target = kept_dir(scene)
+    shutil.rmtree(target, ignore_errors=True)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.move(str(work), str(target))
+    return {"path": str(target), "t": float(found[1]["t"])}
 
 
 def _plain(obj):

@@ -24,9 +24,13 @@ The verdict of each ``expect``:
   method, and the study's ``why`` says why. A run that does not stop fails this gate too, so that a
   case the method has learnt to run is noticed and moved to ``steady`` or ``bounded``.
 
-The run of a study computes no checkpoints (the harness keeps result records only); ``sphv run`` of
-the same scene with ``--out`` keeps the last good checkpoint of a tripped run (``sph_core.runner``,
-tested in ``tests/test_boussinesq.py``).
+A case that sets ``run.checkpoint_every`` keeps its last good checkpoint when a monitor stops it: the
+runner never writes the failing state over it (``sph_core.runner``), and the harness moves the run's
+scratch folder to ``$SPHV_CACHE/sph-kept/`` instead of removing it
+(``verification.solvers.kept_dir``); the record names the folder and the checkpoint's time, and a
+``stops`` case that reached a checkpoint time without keeping one fails. ``sphv run`` of the same
+scene with ``--out`` that folder resumes from it. (The checkpoint stays on the machine that ran the
+case; the committed records carry its time and path, not the file.)
 """
 from __future__ import annotations
 
@@ -82,6 +86,7 @@ def outcome(study, case, runs) -> dict:
            "t_end": runc.get("t_end"), "t_reached": rec.get("t_end"), "t_steady": None, "residual_end": None,
            "steady_tolerance": study.steady_tolerance, "peaks": {}, "nu_hot": None, "reference": study.reference,
            "reference_nu_hot": None, "wall_time_s": rec.get("wall_time_s"), "particles": rec.get("particles"),
+           "checkpoint_every": runc.get("checkpoint_every"), "kept_checkpoint": rec.get("kept_checkpoint"),
            "verdict": "fail", "note": run.note if run is not None else "no run"}
     history = rec.get("history") or {}
     if not history.get("t"):
@@ -116,7 +121,16 @@ def _verdict(study, row) -> tuple[str, str]:
         tripped = status.startswith("monitor:")
         named = tripped and (study.monitor is None or status.startswith(f"monitor: {study.monitor}:"))
         if named:
-            return "pass", f"stopped as expected at t = {reached:.4g}: {status}; beyond the method: {study.why}"
+            every, kept = row["checkpoint_every"] or 0.0, row["kept_checkpoint"]
+            if kept:
+                ckpt = f"its last good checkpoint (t = {kept['t']:.4g}) kept in {kept['path']}"
+            elif every > 0 and reached >= every:
+                return "fail", (f"stopped as expected at t = {reached:.4g} ({status}), but no checkpoint was kept "
+                                f"though run.checkpoint_every = {every:g}")
+            else:
+                ckpt = ("no checkpoint to keep (run.checkpoint_every = 0)" if every <= 0
+                        else f"no checkpoint to keep (it stopped before the first, t = {every:g})")
+            return "pass", f"stopped as expected at t = {reached:.4g}: {status}; {ckpt}; beyond the method: {study.why}"
         if tripped:
             return "fail", f"stopped by another monitor than {study.monitor!r}: {status}"
         return "fail", (f"expected a monitor to stop it, but it {'ran to t = ' + format(reached, '.4g') if ran else status}"

@@ -58,7 +58,8 @@ def write_all(out: Path, s: dict) -> None:
             for g in s["real_gas"] if not g.get("error") for c in g["checks"]])
     _write(out / "stability.csv", ["study", "level", "expect", "verdict", "status", "t_end", "t_reached", "t_steady",
                                    "density_peak", "mach_peak", "dt_min_over_first", "nu_hot", "reference_nu_hot",
-                                   "wall_time_s", "why"],
+                                   "wall_time_s", "kept_checkpoint_t", "why"],
            [[r["id"], r["level"], r["expect"], r["verdict"], r["status"], r["t_end"], r["t_reached"], r["t_steady"],
              r["peaks"].get("density"), r["peaks"].get("mach"), r["peaks"].get("dt_min_over_first"), r["nu_hot"],
-             r["reference_nu_hot"], r["wall_time_s"], r["why"]] for r in s.get("stability", [])])
+             r["reference_nu_hot"], r["wall_time_s"], (r.get("kept_checkpoint") or {}).get("t"), r["why"]]
+            for r in s.get("stability", [])])
