@@ -128,8 +128,8 @@ def work_dir(scene: dict) -> Path:
 
 def kept_dir(scene: dict) -> Path:
     """Where the last good checkpoint of a harness run that a monitor (or a non-finite state) stopped is
-    kept: ``$SPHV_CACHE/sph-kept/<digest>-<scene hash>``, the scratch folder moved there whole, so that
-    ``sphv run`` of the same scene with ``--out`` that folder resumes from it. Only a scene that sets
+    kept: ``$SPHV_CACHE/sph-kept/<digest>-<scene hash>``, the scratch folder moved there whole (its
+    ``checkpoint.npz`` is read by ``sph_core.output.read_checkpoint``). Only a scene that sets
     ``run.checkpoint_every`` has one to keep (the runner writes none before the end otherwise)."""
     return _cache_root() / "sph-kept" / _run_name(scene)
 

@@ -28,9 +28,8 @@ A case that sets ``run.checkpoint_every`` keeps its last good checkpoint when a 
 runner never writes the failing state over it (``sph_core.runner``), and the harness moves the run's
 scratch folder to ``$SPHV_CACHE/sph-kept/`` instead of removing it
 (``verification.solvers.kept_dir``); the record names the folder and the checkpoint's time, and a
-``stops`` case that reached a checkpoint time without keeping one fails. ``sphv run`` of the same
-scene with ``--out`` that folder resumes from it. (The checkpoint stays on the machine that ran the
-case; the committed records carry its time and path, not the file.)
+``stops`` case that reached a checkpoint time without keeping one fails. (The checkpoint stays on
+the machine that ran the case; the committed records carry its time and path, not the file.)
 """
 from __future__ import annotations
 
