@@ -123,7 +123,7 @@ def _verdict(study, row) -> tuple[str, str]:
             every, kept = row["checkpoint_every"] or 0.0, row["kept_checkpoint"]
             if kept:
                 ckpt = f"its last good checkpoint (t = {kept['t']:.4g}) kept in {kept['path']}"
-            elif every > 0 and reached >= every:
+            elif every > 0 and reached is not None and reached >= every:
                 return "fail", (f"stopped as expected at t = {reached:.4g} ({status}), but no checkpoint was kept "
                                 f"though run.checkpoint_every = {every:g}")
             else:
