@@ -373,3 +373,23 @@ def test_sigterm_stops_the_suite_not_only_the_case_it_reaches(tmp_path):
     whole = _stored(tmp_path / "store2", "sph.conduction", 40)
     assert whole["resumed_from_t"] is None and whole["steps"] == resumed["steps"]
     assert whole["metrics"] == resumed["metrics"]          # bit for bit, not within a tolerance
+
+
+def test_a_cadence_the_sph_steps_land_on_enters_the_run_key_only_when_set():
+    """The SPH runner's steps land on its output and checkpoint times, so a scene that sets either follows
+    another trajectory: its key differs from the same scene's without it. A cadence of 0 (the default)
+    hashes as the scene did before these keys counted, so the records of scenes without one stay valid.
+    The FiPy reference's checkpoint cadence leaves its sweeps alone and never enters its key."""
+    from sphv_common.scene import load_scene
+    from verification.solvers import get
+    base = ["fluid.Ra=1e4", "resolution=12"]
+    sph = get("sph")
+    plain = load_scene("cavity_boussinesq", base)
+    h0 = sph.scene_hash(plain)
+    for key in ("run.checkpoint_every", "run.output_every"):
+        assert sph.scene_hash(load_scene("cavity_boussinesq", base + [f"{key}=1"])) != h0, key
+        assert sph.scene_hash(load_scene("cavity_boussinesq", base + [f"{key}=0"])) == h0, key
+        assert "checkpoint_every" not in sph.relevant(plain)["run"] and "output_every" not in sph.relevant(plain)["run"]
+    fv = get("fv")
+    assert fv.scene_hash(load_scene("cavity_boussinesq", base + ["reference.checkpoint_every=7"])) == \
+        fv.scene_hash(plain)

@@ -19,8 +19,11 @@ more entry. Each entry gives:
   scene with the same code resumes from it: :func:`work_dir`);
 * ``reads`` -- the parts of a resolved scene that decide the solver's numbers
   (:meth:`Solver.scene_hash` hashes only these): the FV reference reads no SPH
-  numerics and no run control, the SPH core no ``reference`` table, and neither
-  an output cadence. A new SPH key then leaves the committed FiPy records valid.
+  numerics and no run control, the SPH core no ``reference`` table; the FV
+  reference's checkpoint cadence does not enter its hash (a checkpoint leaves
+  the sweeps alone), the SPH core's output and checkpoint cadences do when they
+  are set (its steps land on them). A new SPH key then leaves the committed
+  FiPy records valid.
 """
 from __future__ import annotations
 
@@ -47,14 +50,19 @@ class Solver:
     module: str          # "package.module" holding digest(), refuses(), compute()
     reads: tuple[str, ...] = ()          # scene sections that decide the numbers (() = all)
     ignores: tuple[str, ...] = ()        # dotted keys within them that do not (output control)
+    ignores_at_zero: tuple[str, ...] = ()
+    """Dotted keys that decide the numbers only when set: the SPH runner's steps land on its output and
+    checkpoint times (``sph_core.runner``), so a cadence changes the trajectory, and a cadence of 0
+    (none, the default) is left out of the hash, as it was before these keys counted."""
 
     def relevant(self, scene: dict) -> dict:
         """The part of a resolved scene this solver's numbers depend on."""
         part = {k: v for k, v in scene.items() if not self.reads or k in self.reads}
-        for dotted in self.ignores:
+        for dotted in self.ignores + self.ignores_at_zero:
             section, _, key = dotted.partition(".")
-            if isinstance(part.get(section), dict) and key in part[section]:
-                part[section] = {k: v for k, v in part[section].items() if k != key}
+            sec = part.get(section)
+            if isinstance(sec, dict) and key in sec and (dotted in self.ignores or not sec[key]):
+                part[section] = {k: v for k, v in sec.items() if k != key}
         return part
 
     def scene_hash(self, scene: dict) -> str:
@@ -78,7 +86,7 @@ SOLVERS = {
     "sph": Solver("sph", "resolution", "verification.solvers",
                   reads=("case", "effects", "resolution", "domain", "fluid", "body_force", "initial", "run",
                          "numerics"),
-                  ignores=("run.output_every", "run.checkpoint_every")),
+                  ignores_at_zero=("run.output_every", "run.checkpoint_every")),
     "fv": Solver("fv", "reference.grid", "verification.solvers_fv",
                  reads=("case", "effects", "domain", "fluid", "body_force", "reference"),
                  ignores=("reference.checkpoint_every",)),
