@@ -389,7 +389,18 @@ def test_a_cadence_the_sph_steps_land_on_enters_the_run_key_only_when_set():
     for key in ("run.checkpoint_every", "run.output_every"):
         assert sph.scene_hash(load_scene("cavity_boussinesq", base + [f"{key}=1"])) != h0, key
         assert sph.scene_hash(load_scene("cavity_boussinesq", base + [f"{key}=0"])) == h0, key
-        assert "checkpoint_every" not in sph.relevant(plain)["run"] and "output_every" not in sph.relevant(plain)["run"]
+    assert "checkpoint_every" not in sph.relevant(plain)["run"] and "output_every" not in sph.relevant(plain)["run"]
     fv = get("fv")
     assert fv.scene_hash(load_scene("cavity_boussinesq", base + ["reference.checkpoint_every=7"])) == \
         fv.scene_hash(plain)
+
+
+def test_the_probe_scatter_command_averages_the_subsets_it_names(capsys):
+    """``python -m verification.probe_scatter`` (the measurement behind the Boussinesq cases' probe
+    cadence, README) at 12 per side: the last 5 units hold 11 samples at the 0.5 cadence and 101 at 0.05."""
+    from verification import probe_scatter
+    assert probe_scatter.main(["--resolution", "12", "--t-end", "6"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "standard deviation" in out[0]
+    counts = [int(line.split("samples:")[0].split()[-1]) for line in out[1:]]
+    assert counts[:2] == [11, 101] and counts[2] < counts[3]
