@@ -15,7 +15,7 @@ not change the steps). It prints
   every 0.05, the last 15 every 0.5 and every 0.05.
 
 Measured with it on 2026-12-16 (Ra 1e5, 100 per side, t_end 35, 1 thread, about 9 minutes): standard
-deviation 2.75 kappa/L (8 % of u_max), autocorrelation 0.64 / 0.11 / -0.11 / 0.02; over the last 5
+deviation 2.51 kappa/L at y = 0.15 (7 % of u_max), autocorrelation 0.65 / 0.11 / 0.01 / -0.18; over the last 5
 units u_max 35.44 and a u(y) deviation of 7.35 % from 11 samples, 34.90 and 3.98 % from 101. The full
 suite's SPH Boussinesq cases read their probes every 0.05 since.
 """
