@@ -397,10 +397,13 @@ def test_a_cadence_the_sph_steps_land_on_enters_the_run_key_only_when_set():
 
 def test_the_probe_scatter_command_averages_the_subsets_it_names(capsys):
     """``python -m verification.probe_scatter`` (the measurement behind the Boussinesq cases' probe
-    cadence, README) at 12 per side: the last 5 units hold 11 samples at the 0.5 cadence and 101 at 0.05."""
+    cadence, README) at 12 per side: the last 2 units hold 5 samples at the 0.5 cadence and 41 at 0.05, the
+    last 5 hold 11 and 101; the standard errors of u(y) and v(x) follow."""
     from verification import probe_scatter
-    assert probe_scatter.main(["--resolution", "12", "--t-end", "6"]) == 0
+    assert probe_scatter.main(["--resolution", "12", "--t-end", "6", "--lengths", "2"]) == 0
     out = capsys.readouterr().out.splitlines()
     assert "standard deviation" in out[0]
-    counts = [int(line.split("samples:")[0].split()[-1]) for line in out[1:]]
-    assert counts[:2] == [11, 101] and counts[2] < counts[3]
+    counts = [int(line.split("samples:")[0].split()[-1]) for line in out if "samples:" in line]
+    assert counts[:4] == [5, 41, 11, 101] and counts[4] < counts[5]
+    errors = [line for line in out if "standard error" in line]
+    assert [line[0] for line in errors] == ["u", "v"]
