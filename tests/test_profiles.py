@@ -162,3 +162,34 @@ def test_the_report_draws_each_case_beside_its_reference(tmp_path):
     assert fig["id"] == "profile_comparison" and len(fig["png"]) > 1000
     broken = _runs(_record(u, v, T), [(64, dict(_record(u, v, T), status="diverged"))])
     assert profile_comparison(suite, broken, {}) is None        # no reference to draw against: no figure
+
+
+def test_the_probe_bias_command_returns_a_linear_profile_unchanged_and_smooths_a_curved_one():
+    """``python -m verification.probe_bias`` lays a reference's profiles on a cavity's lattice and probes
+    them back with the solver's linear MLS probe. A linear profile comes back to round-off, beside the
+    walls too (the fit reproduces linear fields on any arrangement). At a point the lattice surrounds
+    symmetrically the first moments vanish and the fit is the kernel-weighted mean of its neighbours, so
+    a sine's peak comes back as that mean, computed here from the kernel itself."""
+    from scipy.interpolate import CubicSpline
+
+    from sph_core.kernel import w
+    from sph_core.simulation import Simulation
+    from verification.probe_bias import probed
+
+    u, v, T = _fields()
+    line = _record(3.0 * PTS - 1.0, 2.0 - 5.0 * PTS, T)
+    got = probed(line, 20)
+    assert np.max(np.abs(got["u_profile"] - (3.0 * PTS - 1.0))) < 1e-12
+    assert np.max(np.abs(got["v_profile"] - (2.0 - 5.0 * PTS))) < 1e-12
+
+    curved = probed(_record(u, v, T), 20)
+    peak = 25                                     # y = 1/4 on x = 1/2: between lattice rows and columns
+    h = Simulation(load_scene(SCENE_DIR / "cavity_boussinesq.toml", ["resolution=20"])).params.h
+    c = (np.arange(20) + 0.5) / 20
+    x, y = np.meshgrid(c, c, indexing="ij")
+    r2 = ((x - 0.5) ** 2 + (y - 0.25) ** 2).ravel()
+    wt = np.array([w(r, h) if r < 4 * h * h else 0.0 for r in r2])
+    laid = CubicSpline(PTS, u)(y.ravel())         # the profile as the command lays it on the particles
+    expected = np.sum(wt * laid) / np.sum(wt)
+    assert curved["u_profile"][peak] == pytest.approx(expected, rel=1e-12)
+    assert 0.0 < 1.0 - expected / 30.0 < 0.05    # the smoothing: 2.3 % at h = 1.3 / 20
