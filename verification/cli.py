@@ -63,6 +63,9 @@ def _add_run(sub):
     p.add_argument("--out", default=None, help="output folder (default runs/NAME-HASH)")
     p.add_argument("--threads", type=_count(1), default=None, help="Numba threads (default: all cores)")
     p.add_argument("--fresh", action="store_true", help="ignore a checkpoint in the output folder")
+    p.add_argument("--start-from", default=None, metavar="RUN_FOLDER",
+                   help="start from the final state of a finished run of the same scene at another resolution, "
+                        "laid onto this run's particles (Boussinesq scenes; verification.warm_start)")
     p.set_defaults(func=_cmd_run)
 
 
@@ -79,9 +82,17 @@ def _cmd_run(args) -> int:
     scene = load_scene(args.scene, args.overrides)
     check_effects(scene)
     out = Path(args.out) if args.out else Path("runs") / f"{scene['name']}-{scene_hash(scene)[:10]}"
+    started = None
+    if args.start_from is not None:
+        from . import warm_start
+        if args.out is None:       # not the from-rest run's folder, whose checkpoint would be resumed
+            out = out.with_name(out.name + "-warm")
+        started = warm_start.prepare(scene, args.start_from, out, fresh=args.fresh)
     outcome = run(scene, out_dir=out, threads=args.threads, progress=sys.stderr.isatty(),
-                  resume=not args.fresh)
+                  resume=not args.fresh or started is not None)
     result = outcome.result
+    if started is not None:
+        warm_start.finish(result, started)
     result["metrics"] = metrics.compute(scene, outcome.fields, result)
     write_json_checked(out / "result.json", result)
     _print_summary(result, out)
@@ -98,7 +109,12 @@ def _print_summary(result: dict, out: Path) -> None:
         f" on {result['threads']} threads), start-up incl. JIT {result['startup_s']:.2f} s",
     ]
     for key, val in result.get("metrics", {}).items():
+        if isinstance(val, list):       # profiles: in result.json
+            val = f"({len(val)} values)"
         lines.append(f"  {key:<22} {val:.6g}" if isinstance(val, float) else f"  {key:<22} {val}")
+    if result.get("started_from"):
+        from .warm_start import describe
+        lines.append(f"start      {describe(result['started_from'])}")
     lines.append(f"result     {out / 'result.json'}")
     print("\n".join(lines))
 
