@@ -170,3 +170,28 @@ def test_coarse_hard_cases_through_the_harness_and_a_tripped_run_is_stored(tmp_p
     again, _ = run_suite(suite, LocalExecutor(1), store, log=lines.append)
     assert "2 from the store" in lines[0] and "0 to compute" in lines[0], lines[0]
     assert all(r.source == "store" for r in again)
+
+
+def test_the_run_verdict_counts_from_a_warm_runs_start():
+    """``python -m verification.run_verdict``: a history that settles at once is steady one criterion
+    window after its first sample. From rest (t0 = 0) over t = 0-8 that is t = 5, more than half of 8:
+    not on for as long again. The same history shifted to a warm start at t0 = 30 (t = 30-40) is steady
+    at 35, half of the 10 units run: it passes. A run a monitor stopped fails whatever its history."""
+    import numpy as np
+
+    from sphv_common.scene import load_scene
+    from verification.run_verdict import verdict
+
+    scene = load_scene("cavity_boussinesq", ["run.t_end=8"])
+    def result(t0, t_end, **extra):
+        t = np.round(np.arange(t0, t_end + 1e-9, 0.5), 10)
+        one = [1.0] * t.size
+        history = {"t": list(t), "kinetic_energy": one, "heat_left": one, "heat_right": [-1.0] * t.size,
+                   "max_density_error": [0.005] * t.size, "rms_mach": [0.01] * t.size, "dt": one, "escaped": [0] * t.size}
+        return {"status": "ok", "scene": scene, "t_end": t_end, "history": history, **extra}
+    ok, text = verdict(result(0.0, 8.0), 1e-3)
+    assert not ok and "steady at t = 5" in text and "not on for as long again" in text
+    ok, text = verdict(result(30.0, 40.0, started_from={"t": 30.0}), 1e-3)
+    assert ok and "steady at t = 35" in text
+    ok, text = verdict(dict(result(30.0, 40.0, started_from={"t": 30.0}), status="monitor: density: ..."), 1e-3)
+    assert not ok and "monitor: density" in text

@@ -59,6 +59,19 @@ def time_to_steady(history: dict, runc: dict, sides, tolerance: float) -> tuple[
     return t_s, steady(history, runc, sides)
 
 
+def peaks(history: dict, runc: dict) -> dict:
+    """Each monitor's extreme over the history: the largest density error and rms Mach number over
+    their limits, the smallest time step over the first (with ``run.min_dt_fraction``), the most
+    particles beyond a wall."""
+    dens, mach, dt, esc = (_finite(history.get(k, [])) for k in SERIES)
+    return {
+        "density": max(dens) / runc["max_density_error"] if dens else None,
+        "mach": max(mach) / runc["max_mach"] if mach else None,
+        "dt_min_over_first": min(dt) / dt[0] if dt else None, "min_dt_fraction": runc["min_dt_fraction"],
+        "escaped": max(esc) if esc else None,
+    }
+
+
 def nu_history(record: dict) -> list[float] | None:
     """The hot wall's heat history as Nu (``verification.metrics``' scale), or None (not a cavity)."""
     c, h = record.get("cavity"), record.get("history") or {}
@@ -93,13 +106,7 @@ def outcome(study, case, runs) -> dict:
         return out
     out["t_steady"], out["residual_end"] = time_to_steady(history, runc, fixed_sides(run.scene),
                                                           study.steady_tolerance)
-    dens, mach, dt, esc = (_finite(history.get(k, [])) for k in SERIES)
-    out["peaks"] = {
-        "density": max(dens) / runc["max_density_error"] if dens else None,
-        "mach": max(mach) / runc["max_mach"] if mach else None,
-        "dt_min_over_first": min(dt) / dt[0] if dt else None, "min_dt_fraction": runc["min_dt_fraction"],
-        "escaped": max(esc) if esc else None,
-    }
+    out["peaks"] = peaks(history, runc)
     metrics = rec.get("metrics") or {}
     out["nu_hot"] = metrics.get("nu_hot")
     if study.reference:
