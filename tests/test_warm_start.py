@@ -33,7 +33,7 @@ def _source_folder(folder: Path, overrides=(), t=2.0) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     write_checkpoint(folder, sim.checkpoint_arrays(), t, 10, scene_hash(scene), 1, trajectory_hash=trajectory_hash(scene))
     write_json_checked(folder / "result.json", {"status": "ok", "scene": scene, "scene_hash": scene_hash(scene),
-                                                "resolution": 12, "wall_time_s": 1.5})
+                                                "resolution": 12, "wall_time_s": 1.5, "t_end": t})
     return scene
 
 
@@ -68,6 +68,18 @@ def test_a_source_that_does_not_fit_exits_2_with_one_line(tmp_path, capsys, sour
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and key in err[0], err
+
+
+def test_a_checkpoint_that_is_not_the_results_final_state_exits_2(tmp_path, capsys):
+    """result.json of one run beside the checkpoint of another (here: the same scene at another time)."""
+    _source_folder(tmp_path / "src")
+    other = tmp_path / "other"
+    _source_folder(other, t=2.5)
+    (tmp_path / "src" / "checkpoint.npz").write_bytes((other / "checkpoint.npz").read_bytes())
+    assert main(["run", SCENE, "--set", "resolution=20", "--set", "run.t_end=3", "--out", str(tmp_path / "warm"),
+                 "--start-from", str(tmp_path / "src")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not the final state" in err[0]
 
 
 def test_a_folder_without_a_finished_run_exits_2(tmp_path, capsys):

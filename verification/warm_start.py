@@ -64,6 +64,9 @@ def _source(folder: Path) -> tuple[dict, dict, dict]:
     if result.get("status") != "ok":
         raise SceneError("--start-from", f"the run in {folder} did not end ok ({result.get('status')}): "
                          "a warm start needs a finished run")
+    if found[1].get("scene_hash") != result.get("scene_hash") or abs(float(found[1]["t"]) - float(result["t_end"])) > 1e-9:
+        raise SceneError("--start-from", f"the checkpoint in {folder} is not the final state of its result.json "
+                         "(another scene or time): rerun the source into its folder")
     return result, found[0], found[1]
 
 
