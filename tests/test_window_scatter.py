@@ -37,3 +37,15 @@ def test_the_command_prints_the_scatter_of_the_window_means(tmp_path, capsys):
     means, mean = window_means(rec, 5.0)
     sd = means.std(ddof=1) / mean
     assert f"standard deviation {sd:.2%}" in out
+
+
+def test_a_missing_or_foreign_record_is_one_line_and_exit_2(tmp_path, capsys):
+    from verification.probe_bias import main as probe_bias
+    from verification.run_verdict import main as run_verdict
+    (tmp_path / "x.json").write_text('{"record": {"status": "ok"}}')
+    for call in (lambda: main([str(tmp_path / "none.json")]), lambda: main([str(tmp_path / "x.json")]),
+                 lambda: run_verdict([str(tmp_path / "no-run")]),
+                 lambda: probe_bias(["--reference", str(tmp_path / "none.json")])):
+        assert call() == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "error:" in err and "Traceback" not in err

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -61,8 +62,12 @@ def main(argv=None) -> int:
     p.add_argument("--at", default="0.01,0.02,0.03,0.06,0.3,0.66,0.98",
                    help="profile coordinates to print (comma separated)")
     args = p.parse_args(argv)
-    ref = json.loads(Path(args.reference).read_text())["record"]
-    run = json.loads(Path(args.run).read_text())["record"] if args.run else None
+    try:
+        ref = json.loads(Path(args.reference).read_text())["record"]
+        run = json.loads(Path(args.run).read_text())["record"] if args.run else None
+    except (OSError, ValueError, KeyError) as err:        # one line, exit 2 (no traceback)
+        print(f"probe_bias: error: --reference/--run: not a readable result record ({err})", file=sys.stderr)
+        return 2
     got = probed(ref, args.resolution)
     pts = got["profile_points"]
     at = [int(np.argmin(np.abs(pts - float(s)))) for s in args.at.split(",") if s.strip()]

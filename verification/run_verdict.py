@@ -12,7 +12,10 @@ monitor green (issue #8 must-show 2, issue #11). Exit 1 otherwise, with the reas
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
+
+from sphv_common.errors import DamagedFile
 
 
 def verdict(result: dict, tolerance: float) -> tuple[bool, str]:
@@ -46,7 +49,12 @@ def main(argv=None) -> int:
     p.add_argument("run", help="a run folder (its result.json)")
     p.add_argument("--tolerance", type=float, default=1e-3, help="steady criterion, per time unit (default 1e-3)")
     args = p.parse_args(argv)
-    ok, text = verdict(read_json_checked(Path(args.run) / "result.json"), args.tolerance)
+    try:
+        result = read_json_checked(Path(args.run) / "result.json")
+    except (OSError, ValueError, DamagedFile) as err:     # one line, exit 2 (no traceback)
+        print(f"run_verdict: error: {args.run}: no readable result.json ({err})", file=sys.stderr)
+        return 2
+    ok, text = verdict(result, args.tolerance)
     print(("pass: " if ok else "fail: ") + text)
     return 0 if ok else 1
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -49,9 +50,13 @@ def main(argv=None) -> int:
     p.add_argument("--window", type=float, default=5.0, help="window length in time units (default 5)")
     args = p.parse_args(argv)
     for path in args.records:
-        raw = json.loads(Path(path).read_text())
-        record = raw.get("record", raw)
-        means, mean = window_means(record, args.window)
+        try:
+            raw = json.loads(Path(path).read_text())
+            record = raw.get("record", raw)
+            means, mean = window_means(record, args.window)
+        except (OSError, ValueError, KeyError) as err:      # one line, exit 2 (no traceback)
+            print(f"window_scatter: error: {path}: not a readable cavity record ({err})", file=sys.stderr)
+            return 2
         if means.size == 0:
             print(f"{path}: the averaging span is shorter than one window of {args.window:g}")
             continue
