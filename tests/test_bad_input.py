@@ -58,6 +58,7 @@ CASES = [
     ("type-str", lambda d: ["reference", BOUS, "--set", "reference.algorithm=2"], "reference.algorithm"),
     ("type-threads", lambda d: ["run", COND, "--threads", "two"], "--threads"),
     ("start-from-missing", lambda d: ["run", BOUS, "--start-from", str(d / "no-such-run")], "--start-from"),
+    ("start-from-out-unwritable", lambda d: ["run", BOUS, "--start-from", str(d), "--out", "/proc/no-such"], "--out"),
     ("type-sizes", lambda d: ["bench", "--sizes", "abc"], "--sizes"),
     ("type-steps", lambda d: ["bench", "--steps", "0"], "--steps"),
     ("type-verify-threads", lambda d: ["verify", "--threads", "0"], "--threads"),

@@ -85,8 +85,10 @@ def _cmd_run(args) -> int:
     started = None
     if args.start_from is not None:
         from . import warm_start
+        from sphv_common.atomic import ensure_writable_dir
         if args.out is None:       # not the from-rest run's folder, whose checkpoint would be resumed
             out = out.with_name(out.name + "-warm")
+        ensure_writable_dir(out, "--out")
         started = warm_start.prepare(scene, args.start_from, out, fresh=args.fresh)
     outcome = run(scene, out_dir=out, threads=args.threads, progress=sys.stderr.isatty(),
                   resume=not args.fresh or started is not None)
