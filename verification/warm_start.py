@@ -24,7 +24,9 @@ run's first step:
 The run's clock goes on from the source's end: the wall ramp, if the scene has one, is long over, and
 ``run.t_end`` is the end of the whole chain. The history and the probes' averaging samples start empty at
 the start. The run's ``result.json`` carries ``started_from`` with ``chain_wall_time_s``, the stepping
-time of the source's chain and this run together (issue #8 must-show 7 counts the whole chain).
+time of the source's chain and this run together (issue #8 must-show 7 counts the whole chain); like
+``wall_time_s``, it counts only the stepping of the command that wrote the result, so a resumed warm run
+under-counts its own part.
 
 Only the resolution, the run control (``run``) and the start (``initial``) may differ between the source's
 scene and this one; anything else is refused, naming the key. Non-Boussinesq scenes are refused: their
