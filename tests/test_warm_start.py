@@ -57,7 +57,7 @@ def test_a_linear_state_is_laid_on_a_finer_lattice_exactly(tmp_path):
 @pytest.mark.parametrize("source_set, here_set, key", [
     (["fluid.Ra=1e5"], [], "fluid.Ra"),
     ([], ["run.t_end=1.5"], "run.t_end"),
-    ([], ["fluid.epsilon=0.2"], "fluid.epsilon"),
+    ([], ["numerics.c0_factor=20"], "numerics.c0_factor"),
 ])
 def test_a_source_that_does_not_fit_exits_2_with_one_line(tmp_path, capsys, source_set, here_set, key):
     _source_folder(tmp_path / "src", source_set)
@@ -80,6 +80,14 @@ def test_a_checkpoint_that_is_not_the_results_final_state_exits_2(tmp_path, caps
                  "--start-from", str(tmp_path / "src")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not the final state" in err[0]
+
+
+def test_a_non_boussinesq_scene_is_refused(tmp_path):
+    """The rest density follows temperature there, and the masses with it: not built yet."""
+    from sphv_common.errors import SceneError
+    scene = load_scene("cavity_nonboussinesq", ["resolution=12", "run.t_end=1"])
+    with pytest.raises(SceneError, match="Boussinesq scenes only"):
+        warm_start.lay_on(scene, scene, {}, {"t": 0.5, "steps": 1})
 
 
 def test_a_folder_without_a_finished_run_exits_2(tmp_path, capsys):

@@ -21,7 +21,7 @@ from sphv_common.errors import DamagedFile
 def verdict(result: dict, tolerance: float) -> tuple[bool, str]:
     from sph_core.monitors import fixed_sides
 
-    from .stability import peaks, time_to_steady
+    from .stability import on_for_as_long_again, peaks, time_to_steady
 
     runc = result["scene"]["run"]
     history = result.get("history") or {}
@@ -37,7 +37,7 @@ def verdict(result: dict, tolerance: float) -> tuple[bool, str]:
         return False, f"not steady at tolerance {tolerance:g} (residual {residual:.3g} at t = {t_end:.6g}); {monitors}"
     text = (f"from t0 = {t0:.6g}: steady at t = {t_s:.6g} ({t_s - t0:.4g} after the start; criterion below "
             f"{tolerance:g} per time unit), ran to t = {t_end:.6g} ({t_end - t0:.4g} after the start); {monitors}")
-    if t_s - t0 > 0.5 * (t_end - t0) * (1 + 1e-9):
+    if not on_for_as_long_again(t_s, t0, t_end):
         return False, text + ": not on for as long again"
     return True, text + ": steady, then on for as long again"
 

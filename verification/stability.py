@@ -59,6 +59,12 @@ def time_to_steady(history: dict, runc: dict, sides, tolerance: float) -> tuple[
     return t_s, steady(history, runc, sides)
 
 
+def on_for_as_long_again(t_steady: float, t_start: float, t_end: float) -> bool:
+    """Whether a run that became steady at ``t_steady`` ran on for at least as long again before
+    ``t_end``, both counted from its start ``t_start`` (0 from rest; the source's end for a warm start)."""
+    return t_steady - t_start <= 0.5 * (t_end - t_start) * (1 + 1e-9)
+
+
 def peaks(history: dict, runc: dict) -> dict:
     """Each monitor's extreme over the history: the largest density error and rms Mach number over
     their limits, the smallest time step over the first (with ``run.min_dt_fraction``), the most
@@ -147,7 +153,7 @@ def _verdict(study, row) -> tuple[str, str]:
         return "pass", f"ran to t = {reached:.4g} with every monitor green; {steady_text}"
     if t_s is None:
         return "fail", f"ran to t = {reached:.4g} with every monitor green but {steady_text}"
-    if t_s > 0.5 * t_end * (1 + 1e-9):
+    if not on_for_as_long_again(t_s, 0.0, t_end):
         return "fail", f"{steady_text}, later than t_end / 2 = {0.5 * t_end:.4g}: not on for as long again"
     return "pass", f"{steady_text}; ran on to t = {reached:.4g} with every monitor green"
 

@@ -14,9 +14,11 @@ run's first step:
    the whole run, so a mass set at the start is an error that never leaves. Scaling each mass to the
    source's density (so that the own-mass summation would return the source's pressure at once) was
    tried and dropped: started from a 25-per-side run, Ra 1e4 at 50 per side settled 0.23 % below the run
-   from rest in nu_hot (means over t = 35-75) and stayed there, against +0.02 % with the lattice's masses.
-   The pressure that holds the stratified temperature then builds within a few sound crossings: the
-   largest density error in the first 2 time units was 0.78 %, against 0.55 % from rest;
+   from rest in nu_hot (means over t = 35-75) and stayed there, against +0.02 % with the lattice's masses
+   (the dropped variant was measured with an ad-hoc script on 2026-12-16; the current code cannot rerun
+   it). The pressure that holds the stratified temperature then builds within a few sound crossings: the
+   warm run's largest density error is 0.47 of ``run.max_density_error``, the run from rest's 0.56
+   (``python -m verification.run_verdict`` on the two runs of the slow test in ``tests/test_warm_start.py``);
 5. the rates are evaluated at that state, and it is written as this run's checkpoint at the source's
    time, with ``started_from.json`` beside it (the source's folder, scene hash, resolution, time and
    wall time); ``sph_core.run`` then continues from it as from any checkpoint of the same scene.
@@ -92,9 +94,6 @@ def check_compatible(scene: dict, source_scene: dict) -> None:
         raise SceneError("--start-from", f"the source run's scene differs at {key!r} "
                          f"({_value(source_scene, key)!r} there, {_value(scene, key)!r} here); "
                          f"only {', '.join(MAY_DIFFER[:3])} may differ")
-    if "fluid" in scene and scene["fluid"].get("epsilon") is not None:
-        raise SceneError("--start-from", "a warm start is built for Boussinesq scenes only "
-                         "(fluid.epsilon is set: the rest masses follow the start's temperature)")
 
 
 def _value(scene: dict, dotted: str):
@@ -117,9 +116,12 @@ def lay_on(scene: dict, source_scene: dict, fields: dict, meta: dict):
     from sph_core.diagnostics import sample
     from sph_core.simulation import Simulation
 
+    sim = Simulation(scene)
+    if sim.rest_state is not None:
+        raise SceneError("--start-from", "a warm start is built for Boussinesq scenes only "
+                         "(here the rest density follows temperature, and the masses with it)")
     src = Simulation(source_scene)
     src.restore(fields, float(meta["t"]), int(meta["steps"]))
-    sim = Simulation(scene)
     f = sim.fluid
     got = sample(src, f.x, f.y, ["u", "v", "T"])
     missing = ~np.isfinite(got["u"])
