@@ -1,9 +1,11 @@
 """Where the cases run: in this process, in local worker processes, or on a Dask cluster.
 
-Every executor takes a list of tasks ``(solver name, resolved scene)`` and
-yields ``(index, record or exception)`` as each finishes, in any order. The
-driver alone writes the run store, so workers (on other machines, for Dask)
-need no shared disk.
+Every executor takes a list of tasks ``(solver name, resolved scene)`` or
+``(solver name, resolved scene, options)`` (``options``: ``keep_state``,
+``start``, passed to ``Solver.compute``) and yields ``(index, record or
+exception)`` as each finishes, in any order. The driver alone writes the run
+store, so workers (on other machines, for Dask) need no shared disk: a warm
+start's source state travels in its task, a kept final state in its record.
 
 * ``LocalExecutor(jobs=1)`` -- serial, in this process;
 * ``LocalExecutor(jobs=N)`` -- N worker processes (``spawn``), each started
@@ -20,10 +22,15 @@ from multiprocessing import get_context
 from typing import Iterable, Iterator
 
 
-def run_task(solver: str, scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
+def run_task(solver: str, scene: dict, threads: int = 1, use_cache: bool = True, options: dict | None = None) -> dict:
     """The work of one task, wherever it runs: the solver's result record."""
     from .solvers import get
-    return get(solver).compute(scene, threads=threads, use_cache=use_cache)
+    return get(solver).compute(scene, threads=threads, use_cache=use_cache, **(options or {}))
+
+
+def _unpack(task: tuple) -> tuple[str, dict, dict]:
+    solver, scene, *rest = task
+    return solver, scene, (rest[0] if rest else {})
 
 
 def _init_worker(threads: int) -> None:
@@ -41,15 +48,19 @@ class LocalExecutor:
 
     def run(self, tasks: list[tuple], use_cache: bool = True) -> Iterator[tuple[int, object]]:
         if self.jobs == 1:
-            for i, (solver, scene) in enumerate(tasks):
+            for i, task in enumerate(tasks):
+                solver, scene, options = _unpack(task)
                 try:
-                    yield i, run_task(solver, scene, self.threads, use_cache)
+                    yield i, run_task(solver, scene, self.threads, use_cache, options)
                 except Exception as err:          # a crashed case is reported as failed, the suite goes on
                     yield i, err
             return
         with ProcessPoolExecutor(self.jobs, mp_context=get_context("spawn"), initializer=_init_worker,
                                  initargs=(self.threads,)) as pool:
-            futures = {pool.submit(run_task, s, sc, self.threads, use_cache): i for i, (s, sc) in enumerate(tasks)}
+            futures = {}
+            for i, task in enumerate(tasks):
+                solver, scene, options = _unpack(task)
+                futures[pool.submit(run_task, solver, scene, self.threads, use_cache, options)] = i
             for fut in as_completed(futures):
                 try:
                     yield futures[fut], fut.result()
@@ -69,8 +80,9 @@ class DaskExecutor:
     def run(self, tasks: list[tuple], use_cache: bool = True) -> Iterator[tuple[int, object]]:
         from distributed import as_completed as dask_completed
         futures = {}
-        for i, (solver, scene) in enumerate(tasks):
-            fut = self.client.submit(run_task, solver, scene, self.threads, use_cache, pure=False)
+        for i, task in enumerate(tasks):
+            solver, scene, options = _unpack(task)
+            fut = self.client.submit(run_task, solver, scene, self.threads, use_cache, options, pure=False)
             futures[fut] = i
         for fut in dask_completed(list(futures)):
             try:

@@ -44,10 +44,25 @@ from . import refvalues
 from .studies import study
 
 
+COST_METRICS = ("wall_time_s", "chain_wall_time_s")
+"""Cost figures a gate may bound, read from the record itself rather than from the solver's metrics:
+``wall_time_s``, the run's stepping time, and ``chain_wall_time_s``, that of a warm run's whole chain
+(``verification.warm_start``; a run from rest's own). Neither is read from a run that was resumed, or
+whose chain holds one: its figure counts only the last command's stepping (``warm_start.resumed``)."""
+
+
 def _metric(run, metric):
     if run.record is None:
         return None
-    val = run.record.get("metrics", {}).get(metric)
+    if metric in COST_METRICS and "metrics" in run.record and metric not in run.record["metrics"]:
+        from .warm_start import resumed
+        rec = run.record
+        if resumed(rec) or rec.get("status") != "ok":
+            return None
+        val = (rec.get("started_from") or {}).get("chain_wall_time_s", rec.get("wall_time_s")) \
+            if metric == "chain_wall_time_s" else rec.get("wall_time_s")
+    else:
+        val = run.record.get("metrics", {}).get(metric)
     return float(val) if isinstance(val, (int, float)) and not isinstance(val, bool) else None
 
 
@@ -200,6 +215,9 @@ def evaluate_gate(gate, case, runs) -> dict:
                    runs=[r.provenance()] if gate.at != "all" else out["runs"])
         if gate.at == "all":
             out["note"] = (out["note"] + "; " if out["note"] else "") + f"worst level {r.level}"
+        if value is None and gate.metric in COST_METRICS:
+            out["note"] = (out["note"] + "; " if out["note"] else "") + \
+                "no whole stepping time: the run, or a run of its chain, was resumed (or did not end ok)"
         return out
     st = case_study(runs, case.id, gate.metric)
     if st is None:

@@ -16,6 +16,16 @@ For each case and level the scene is loaded with the case's overrides and
    stops the case it reaches (its result says "interrupted") and then the suite
    (:class:`SuiteInterrupted`; ``sphv verify`` exits 128 + the signal's number).
 
+A case with ``start_from`` (a warm start) has runs that begin from the final
+state of a *start run*, the case's scene at the start level with the start's
+overrides: its key includes the start run's key, and the start run's final
+state is kept in the store beside its record (``RunStore.put_state``). The
+start runs a computation needs are computed first, those whose state the
+store lacks (a record alone does not serve), and the warm runs after them,
+their source state given in the task. A start run is not a case: it has no
+gates and no committed record, and the warm run's ``started_from`` carries its
+cost (``chain_wall_time_s``).
+
 A case whose solver refuses its scene (``Solver.refuses``) is not run: its
 runs are ``pending`` with the solver's reason. Runs of different cases with
 the same key (the same resolved scene, level and digest: a regime study's
@@ -28,10 +38,11 @@ import signal
 import time
 from dataclasses import dataclass, field
 
-from sphv_common.provenance import code_version, scene_hash
+from sphv_common.errors import SceneError
+from sphv_common.provenance import code_version
 from sphv_common.scene import load_scene
 
-from .solvers import get
+from .solvers import FINAL_STATE, get
 from .store import Records, RunStore, run_key
 
 
@@ -66,6 +77,8 @@ class Run:
     source: str = ""          # store | record | computed | pending | error
     stale: bool = False
     note: str = ""
+    start: "Run | None" = field(repr=False, default=None)   # the start run of a warm start
+    is_start: bool = False    # this is a start run (no case of its own: no gates, no committed record)
 
     @property
     def ok(self) -> bool:
@@ -82,7 +95,10 @@ class Run:
         return {"case": self.case_id, "solver": self.solver, "level": self.level, "scene_hash": self.scene_hash,
                 "code_version": rec.get("code_version"), "digest": rec.get("harness", {}).get("digest", self.digest),
                 "source": self.source, "stale": self.stale, "status": rec.get("status", self.source),
-                "wall_time_s": rec.get("wall_time_s"), "note": self.note}
+                "wall_time_s": rec.get("wall_time_s"), "note": self.note,
+                "started_from": ({"level": self.start.level, "key": self.start.key,
+                                  "chain_wall_time_s": (rec.get("started_from") or {}).get("chain_wall_time_s")}
+                                 if self.start is not None else None)}
 
 
 def _records_for(suite, records, run) -> bool:
@@ -91,15 +107,29 @@ def _records_for(suite, records, run) -> bool:
 
 
 def plan(suite) -> list[Run]:
-    """Every run of the suite, its scene resolved and hashed (SceneError on a bad scene or override)."""
+    """Every run of the suite, its scene resolved and hashed (SceneError on a bad scene or override, or on
+    a warm start whose start run the solver cannot start from)."""
     runs = []
     for case in suite.cases:
         solver = get(case.solver)
         digest = solver.digest()
+        start = None
+        if case.start_from is not None:
+            sf = case.start_from
+            src_scene = load_scene(case.scene, case.overrides + sf["overrides"] + [f"{solver.level_key}={sf['level']}"])
+            sh = solver.scene_hash(src_scene)
+            start = Run(f"{case.id}.start", case.solver, sf["level"], sh, run_key(case.solver, sh, sf["level"], digest),
+                        digest, src_scene, is_start=True)
         for level in case.levels:
             scene = load_scene(case.scene, case.overrides + [f"{solver.level_key}={level}"])
+            if start is not None:
+                try:
+                    solver.check_start(scene, start.scene)
+                except SceneError as err:
+                    raise SceneError(f"case {case.id!r}.start_from", str(err)) from None
             h = solver.scene_hash(scene)
-            runs.append(Run(case.id, case.solver, level, h, run_key(case.solver, h, level, digest), digest, scene))
+            key = run_key(case.solver, h, level, digest, start=start.key if start else None)
+            runs.append(Run(case.id, case.solver, level, h, key, digest, scene, start=start))
     return runs
 
 
@@ -128,31 +158,73 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
                 continue
             if records is not None:
                 rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest, get(run.solver).scene_hash)
+                if rec is not None and run.start is not None and rec.get("harness", {}).get("start") != run.start.key:
+                    rec = None          # a record of the same scene that started elsewhere (or from rest)
                 if rec is not None and not (state == "stale" and suite.stale == "recompute"):
                     run.record, run.source, run.stale = rec, "record", state == "stale"
                     if run.stale:
                         run.note = "stale record: computed with another code digest (--force recomputes)"
                     continue
         todo.append(run)
+    # a warm run needs its start run's final state: from the store, or computed first
+    states: dict[str, tuple] = {}
+    starts: dict[str, Run] = {}
+    for run in todo:
+        src = run.start
+        if src is None or src.key in starts:
+            continue
+        starts[src.key] = src
+        if not force:
+            rec, _ = store.get(src.key)
+            state, how = store.get_state(src.key)
+            if how == "damaged":
+                log(f"  damaged final state of {src.case_id}@{src.level}: recomputing")
+            if rec is not None and state is not None:
+                src.record, src.source, states[src.key] = rec, "store", state
+    first_wave = [r for r in todo if r.start is None] + [s for k, s in starts.items() if k not in states]
+    second_wave = [r for r in todo if r.start is not None]
+    refused_n = sum(r.source == "pending" for r in runs)
+    n_unique = len({r.key for r in todo})
+    n_starts = len({r.key for r in first_wave if r.is_start} - {r.key for r in todo})
+    if not compute:
+        for run in todo:
+            run.source, run.note = "pending", "not computed (--no-compute: neither the store nor the records hold it)"
+        first_wave = second_wave = []
+    log(f"{len(runs)} runs: {sum(r.source == 'store' for r in runs)} from the store, "
+        f"{sum(r.source == 'record' for r in runs)} from committed records, "
+        f"{refused_n} not available, " + (f"{len(todo)} not computed (--no-compute)" if not compute else
+                                          f"{n_unique} to compute")
+        + (f" ({len(todo) - n_unique} shared by two cases)" if compute and len(todo) > n_unique else "")
+        + (f", after {n_starts} start run{'s' if n_starts != 1 else ''} of warm starts" if compute and n_starts else "")
+        + f" ({executor.describe()})")
+    t0 = time.perf_counter()
+    keep = set(starts)
+    _wave(first_wave, lambda r: {"keep_state": True} if r.key in keep else {}, suite, records, executor, store,
+          force, log, t0, states)
+    ready = []
+    for run in second_wave:
+        src = run.start
+        if src.key in states:
+            ready.append(run)
+        else:
+            status = (src.record or {}).get("status", src.note or src.source)
+            run.source, run.note = "error", f"its start run {src.case_id}@{src.level} has no final state ({status})"
+            log(f"  {run.case_id}@{run.level}: not run, {run.note}")
+    _wave(ready, lambda r: {"start": {"key": r.start.key, "record": r.start.record, "state": states[r.start.key]}},
+          suite, records, executor, store, force, log, t0, states)
+    return runs
+
+
+def _wave(todo: list[Run], options, suite, records, executor, store, force, log, t0, states) -> None:
+    """Compute ``todo`` (each key once, its record given to every run that has it; ``options(run)``: the
+    task's options), store what comes back, keep final states in ``states`` and the store."""
     # two cases may hold the same run (a regime study's Boussinesq solution is also a case of its own):
     # each key is computed once and its record given to every run that has it
     same: dict[str, list[Run]] = {}
     for run in todo:
         same.setdefault(run.key, []).append(run)
     unique = [group[0] for group in same.values()]
-    refused_n = sum(r.source == "pending" for r in runs)
-    if not compute:
-        for run in todo:
-            run.source, run.note = "pending", "not computed (--no-compute: neither the store nor the records hold it)"
-        unique = []
-    log(f"{len(runs)} runs: {sum(r.source == 'store' for r in runs)} from the store, "
-        f"{sum(r.source == 'record' for r in runs)} from committed records, "
-        f"{refused_n} not available, " + (f"{len(todo)} not computed (--no-compute)" if not compute else
-                                          f"{len(unique)} to compute")
-        + (f" ({len(todo) - len(unique)} shared by two cases)" if compute and len(todo) > len(unique) else "")
-        + f" ({executor.describe()})")
-    t0 = time.perf_counter()
-    tasks = [(r.solver, r.scene) for r in unique]
+    tasks = [(r.solver, r.scene, options(r)) for r in unique]
     for n, (i, result) in enumerate(executor.run(tasks, use_cache=not force), 1):
         first = unique[i]
         if isinstance(result, BaseException):
@@ -160,15 +232,21 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
                 run.source, run.note = "error", f"{type(result).__name__}: {result}"
             log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: ERROR {first.note}")
             continue
+        state = result.pop(FINAL_STATE, None)
+        if state is not None:
+            store.put_state(first.key, *state)
+            states[first.key] = state
         for j, run in enumerate(same[first.key]):
             rec = result if j == 0 else copy.deepcopy(result)
             rec["harness"] = {"digest": run.digest, "key": run.key, "case": run.case_id, "level": run.level,
                               "harness_code_version": code_version()}
+            if run.start is not None:
+                rec["harness"]["start"] = run.start.key
             run.record, run.source = rec, "computed"
             if run.complete:
                 if j == 0:
                     store.put(run.key, rec)
-                if _records_for(suite, records, run):
+                if _records_for(suite, records, run) and not run.is_start:
                     records.put(run.case_id, run.level, run.key, rec)
         log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: {result.get('status')}, "
             f"{result.get('wall_time_s', 0.0):.1f} s{' (reference cache)' if result.get('cached') else ''}"
@@ -176,4 +254,3 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
         signum = _interrupted(result.get("status"))
         if signum is not None:     # the signal was meant for the suite, not only for the case it reached
             raise SuiteInterrupted(signum, f"{first.case_id}@{first.level}")
-    return runs

@@ -13,10 +13,15 @@ more entry. Each entry gives:
   versions);
 * ``refuses(scene)`` -- None, or why this solver cannot run the scene yet
   (the case is then reported "not available: <reason>");
-* ``compute(scene, threads, use_cache)`` -- the result record, i.e.
-  result.json without snapshots (an SPH run stopped by SIGINT or SIGTERM leaves
-  its checkpoint in a scratch folder, and the next computation of the same
-  scene with the same code resumes from it: :func:`work_dir`);
+* ``compute(scene, threads, use_cache, keep_state, start)`` -- the result
+  record, i.e. result.json without snapshots (an SPH run stopped by SIGINT or
+  SIGTERM leaves its checkpoint in a scratch folder, and the next computation
+  of the same scene with the same code resumes from it: :func:`work_dir`).
+  ``keep_state``: the record also carries the run's final state under
+  ``FINAL_STATE`` (the driver moves it to the run store, for a run that another
+  starts from); ``start``: the source run to start from, ``{"key", "record",
+  "state"}`` (a warm start, ``verification.warm_start``), given by the driver,
+  so a worker needs no shared disk. ``warm_start`` says whether a solver can;
 * ``reads`` -- the parts of a resolved scene that decide the solver's numbers
   (:meth:`Solver.scene_hash` hashes only these): the FV reference reads no SPH
   numerics and no run control, the SPH core no ``reference`` table; the FV
@@ -51,6 +56,7 @@ class Solver:
     reads: tuple[str, ...] = ()          # scene sections that decide the numbers (() = all)
     ignores: tuple[str, ...] = ()        # dotted keys within them that do not (output control)
     ignores_at_zero: tuple[str, ...] = ()
+    warm_start: bool = False             # can start from another run's final state (``start``)
     """Dotted keys that decide the numbers only when set: the SPH runner's steps land on its output and
     checkpoint times (``sph_core.runner``), so a cadence changes the trajectory, and a cadence of 0
     (none, the default) is left out of the hash, as it was before these keys counted."""
@@ -78,7 +84,17 @@ class Solver:
     def refuses(self, scene: dict) -> str | None:
         return self._mod().refuses(scene)
 
-    def compute(self, scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
+    def check_start(self, scene: dict, source_scene: dict) -> None:
+        """SceneError unless a run of ``scene`` can start from the final state of one of ``source_scene``."""
+        return self._mod().check_start(scene, source_scene)
+
+    def compute(self, scene: dict, threads: int = 1, use_cache: bool = True, keep_state: bool = False,
+                start: dict | None = None) -> dict:
+        if keep_state or start is not None:
+            if not self.warm_start:
+                raise ValueError(f"the {self.name} solver cannot start from another run")
+            return self._mod().compute(scene, threads=threads, use_cache=use_cache, keep_state=keep_state,
+                                       start=start)
         return self._mod().compute(scene, threads=threads, use_cache=use_cache)
 
 
@@ -86,7 +102,7 @@ SOLVERS = {
     "sph": Solver("sph", "resolution", "verification.solvers",
                   reads=("case", "effects", "resolution", "domain", "fluid", "body_force", "initial", "run",
                          "numerics"),
-                  ignores_at_zero=("run.output_every", "run.checkpoint_every")),
+                  ignores_at_zero=("run.output_every", "run.checkpoint_every"), warm_start=True),
     "fv": Solver("fv", "reference.grid", "verification.solvers_fv",
                  reads=("case", "effects", "domain", "fluid", "body_force", "reference"),
                  ignores=("reference.checkpoint_every",)),
@@ -120,7 +136,22 @@ def refuses(scene: dict) -> str | None:
     return None
 
 
-def work_dir(scene: dict) -> Path:
+FINAL_STATE = "_final_state"
+"""The record key under which ``compute(..., keep_state=True)`` hands back the final state, (arrays, meta);
+the driver takes it out before the record is stored."""
+
+
+def check_start(scene: dict, source_scene: dict) -> None:
+    """The warm start's scene checks, made before anything runs (``verification.warm_start``): the same
+    scene but for resolution, run control and start, and a source that ends before this run does."""
+    from . import warm_start
+    warm_start.check_compatible(scene, source_scene)
+    if source_scene["run"]["t_end"] >= scene["run"]["t_end"]:
+        raise SceneError("run.t_end", f"must be later than the start run's end, {source_scene['run']['t_end']!r} "
+                         "(the warm run's clock goes on from there)")
+
+
+def work_dir(scene: dict, start: str | None = None) -> Path:
     """The scratch folder of one harness run of ``scene``: ``$SPHV_CACHE/sph-work/<digest>-<scene hash>``
     (``.cache/sph-work/...`` without SPHV_CACHE), on the machine that runs it.
 
@@ -130,16 +161,17 @@ def work_dir(scene: dict) -> Path:
     does with strict IEEE sums, ``SPHV_FASTMATH=0``; under fast-math two processes may differ in the
     last digits, README "Threads"); the folder is removed once the run has a result, except that of a
     run a monitor stopped, which :func:`compute` moves to :func:`kept_dir`. A long case of the full suite
-    stopped with Ctrl-C then loses only the step it was in."""
-    return _cache_root() / "sph-work" / _run_name(scene)
+    stopped with Ctrl-C then loses only the step it was in. A warm-started run (``start``: the store key of
+    its source) has a folder of its own, ``...-from-<start[:16]>``."""
+    return _cache_root() / "sph-work" / (_run_name(scene) + (f"-from-{start[:16]}" if start else ""))
 
 
-def kept_dir(scene: dict) -> Path:
+def kept_dir(scene: dict, start: str | None = None) -> Path:
     """Where the last good checkpoint of a harness run that a monitor (or a non-finite state) stopped is
     kept: ``$SPHV_CACHE/sph-kept/<digest>-<scene hash>``, the scratch folder moved there whole (its
     ``checkpoint.npz`` is read by ``sph_core.output.read_checkpoint``). Only a scene that sets
     ``run.checkpoint_every`` has one to keep (the runner writes none before the end otherwise)."""
-    return _cache_root() / "sph-kept" / _run_name(scene)
+    return _cache_root() / "sph-kept" / (_run_name(scene) + (f"-from-{start[:16]}" if start else ""))
 
 
 def _cache_root() -> Path:
@@ -152,28 +184,47 @@ def _run_name(scene: dict) -> str:
     return f"{digest()}-{scene_hash(scene)[:16]}"
 
 
-def compute(scene: dict, threads: int = 1, use_cache: bool = True) -> dict:
+def compute(scene: dict, threads: int = 1, use_cache: bool = True, keep_state: bool = False,
+            start: dict | None = None) -> dict:
     """Run the scene with ``sph_core.run`` in its :func:`work_dir` and add the case's metrics.
 
-    ``use_cache=False`` (``--force``) starts afresh instead of resuming."""
+    ``use_cache=False`` (``--force``) starts afresh instead of resuming. ``start`` = {"key", "record",
+    "state": (arrays, meta)}: begin from that run's final state (``verification.warm_start.start``; the
+    record gets ``started_from``, its ``path`` the store entry ``store:<key>``). ``keep_state``: hand the
+    final state back under :data:`FINAL_STATE` when the run ends ok."""
     from sph_core import run
+    from sph_core.output import read_checkpoint
 
-    from . import metrics
+    from . import metrics, warm_start
 
     t0 = time.perf_counter()
-    work = work_dir(scene)
-    outcome = run(scene, out_dir=work, threads=threads, resume=use_cache)
+    work = work_dir(scene, start["key"] if start else None)
+    started = None
+    if start is not None:
+        arrays, meta = start["state"]
+        warm_start.check_final(start["record"], meta, f"store:{start['key']}", key="start_from")
+        started = warm_start.start(scene, start["record"], arrays, meta, f"store:{start['key']}", work,
+                                   fresh=not use_cache)
+    outcome = run(scene, out_dir=work, threads=threads, resume=use_cache or start is not None)
     res = outcome.result
+    state = None
     if outcome.signal is None:          # a result: the checkpoint has served its purpose, unless the run tripped
-        res["kept_checkpoint"] = _keep_if_tripped(scene, work, res["status"])
+        if keep_state and res["status"] == "ok":
+            state = read_checkpoint(work)            # the final state, written by the runner at the end
+        res["kept_checkpoint"] = _keep_if_tripped(scene, work, res["status"], start["key"] if start else None)
         shutil.rmtree(work, ignore_errors=True)
+    if started is not None:
+        warm_start.finish(res, started)
     res["metrics"] = metrics.compute(scene, outcome.fields, res)
     res["total_s"] = time.perf_counter() - t0
     res["peak_rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    return json.loads(json.dumps(res, default=_plain))
+    res = json.loads(json.dumps(res, default=_plain))
+    if state is not None:
+        res[FINAL_STATE] = state
+    return res
 
 
-def _keep_if_tripped(scene: dict, work: Path, status: str) -> dict | None:
+def _keep_if_tripped(scene: dict, work: Path, status: str, start: str | None = None) -> dict | None:
     """Move the scratch folder of a run stopped by a monitor or a non-finite state to :func:`kept_dir`
     (replacing an older one) when it holds a checkpoint; return {"path", "t"} of what was kept, or None.
     The runner never writes the failing state over its last good checkpoint (``sph_core.runner``)."""
@@ -186,7 +237,7 @@ def _keep_if_tripped(scene: dict, work: Path, status: str) -> dict | None:
         return None
     if found is None:
         return None
-    target = kept_dir(scene)
+    target = kept_dir(scene, start)
     shutil.rmtree(target, ignore_errors=True)
     target.parent.mkdir(parents=True, exist_ok=True)
     shutil.move(str(work), str(target))

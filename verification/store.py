@@ -3,13 +3,19 @@
 Key = SHA-256 of ``{"solver", "scene_hash", "level", "digest"}``: the solver's
 name, the hash of the resolved scene (``sphv_common.provenance.scene_hash``,
 the level already set in it), the level, and the solver's code digest
-(``verification.solvers``). An entry is ``<root>/<key[:2]>/<key>.json``::
+(``verification.solvers``); a warm-started run adds ``"start"``, the key of
+the run it starts from. An entry is ``<root>/<key[:2]>/<key>.json``::
 
     {"format": 1, "key": ..., "checksum": sha256(canonical JSON of record), "record": {...}}
 
 written atomically (``sphv_common.atomic``). A read that fails to parse, or
 whose checksum does not match its record, is *damaged*: it is never
 returned, and the harness recomputes and overwrites it.
+
+A run that another run starts from (a warm start, ``start_from`` in a suite case) also keeps its
+final state beside its record, ``<root>/<key[:2]>/<key>.state.npz`` (the solver's checkpoint arrays and
+counters, with their own checksum: ``sphv_common.integrity.write_npz_checked``); a damaged one is
+recomputed like a damaged record.
 
 Committed result records (``Records``) are the same entries in a tracked
 folder, one per case and level (``<folder>/<case id>/<level>.json``): the
@@ -35,9 +41,13 @@ def default_root() -> Path:
     return Path(env) / "store" if env else Path(__file__).resolve().parent.parent / ".cache" / "store"
 
 
-def run_key(solver: str, scene_hash: str, level: int, digest: str) -> str:
-    blob = json.dumps({"solver": solver, "scene_hash": scene_hash, "level": level, "digest": digest},
-                      sort_keys=True)
+def run_key(solver: str, scene_hash: str, level: int, digest: str, start: str | None = None) -> str:
+    """The store key of a run; ``start``: the key of the run it starts from (a warm start), which is part
+    of what decides its numbers (a run from rest has none, and its key is what it always was)."""
+    fields = {"solver": solver, "scene_hash": scene_hash, "level": level, "digest": digest}
+    if start is not None:
+        fields["start"] = start
+    blob = json.dumps(fields, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -77,6 +87,23 @@ class RunStore:
 
     def put(self, key: str, record: dict) -> Path:
         return _write_entry(self.path(key), key, record)
+
+    def state_path(self, key: str) -> Path:
+        return self.root / key[:2] / f"{key}.state.npz"
+
+    def get_state(self, key: str) -> tuple[tuple[dict, dict] | None, str]:
+        """((arrays, meta), 'hit'), (None, 'missing') or (None, 'damaged'): the final state of run ``key``."""
+        from sphv_common.errors import DamagedFile
+        from sphv_common.integrity import read_npz_checked
+        try:
+            found = read_npz_checked(self.state_path(key))
+        except DamagedFile:
+            return None, "damaged"
+        return (found, "hit") if found is not None else (None, "missing")
+
+    def put_state(self, key: str, arrays: dict, meta: dict) -> Path:
+        from sphv_common.integrity import write_npz_checked
+        return write_npz_checked(self.state_path(key), arrays, meta)
 
 
 class Records:

@@ -17,6 +17,11 @@ is the worked example)::
     set = ["run.t_end=0.05"]        # scene overrides (KEY=VALUE), optional
     levels = [20, 40, 80]           # resolutions (SPH particles per length) or grids (FV cells per side)
     metrics = ["l2_rel_error"]      # recorded, tabulated and, with >= 3 levels, studied (order, GCI)
+    start_from = { level = 100, set = ["run.t_end=60"] }
+                                    # optional (a solver with warm starts: sph): each level starts from the
+                                    # final state of this case's scene at that level, with ``set`` added to
+                                    # the case's own overrides (verification.warm_start; only resolution,
+                                    # run control and start may differ); the clock goes on from its end
 
       [[case.gate]]
       metric = "l2_rel_error"
@@ -82,6 +87,7 @@ class Case:
     title: str = ""
     gates: list = field(default_factory=list)
     study: str | None = None   # the [[regime]] study this case was generated for (verification.suite_studies)
+    start_from: dict | None = None   # {"level": int, "overrides": [...]}: a warm start (see the module docstring)
 
 
 @dataclass
@@ -126,6 +132,26 @@ def _need(table: dict, key: str, where: str, kind=None):
     if kind is not None and not isinstance(val, kind):
         raise SceneError(f"{where}.{key}", f"expected {kind.__name__ if isinstance(kind, type) else kind}, got {val!r}")
     return val
+
+
+def _start_from(raw, solver, where: str) -> dict | None:
+    """A case's ``start_from`` table as {"level", "overrides"}, or None; SceneError naming the key."""
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise SceneError(where, f"expected a table {{ level = N, set = [...] }}, got {raw!r}")
+    for key in raw:
+        if key not in ("level", "set"):
+            raise SceneError(f"{where}.{key}", "unknown key; accepted: level, set")
+    if not solver.warm_start:
+        raise SceneError(where, f"the {solver.name} solver cannot start from another run; accepted with: sph")
+    level = _need(raw, "level", where)
+    if isinstance(level, bool) or not isinstance(level, int) or level < 2:
+        raise SceneError(f"{where}.level", f"expected an integer >= 2, got {level!r}")
+    sets = raw.get("set", [])
+    if not isinstance(sets, list) or not all(isinstance(v, str) for v in sets):
+        raise SceneError(f"{where}.set", f"expected a list of KEY=VALUE strings, got {sets!r}")
+    return {"level": level, "overrides": list(sets)}
 
 
 def _gate(raw: dict, case: Case, index: int, where: str) -> Gate:
@@ -215,6 +241,7 @@ def load_suite(name_or_path: str) -> Suite:
         case = Case(id=cid, scene=scene_path, solver=solver, levels=sorted(levels),
                     metrics=list(rc.get("metrics", [])), overrides=list(rc.get("set", [])),
                     title=rc.get("title", ""))
+        case.start_from = _start_from(rc.get("start_from"), SOLVERS[solver], f"{where}.start_from")
         case.gates = [_gate(g, case, j, f"{where}.gate[{j}]") for j, g in enumerate(rc.get("gate", []))]
         cases.append(case)
     regimes = []

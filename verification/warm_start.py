@@ -35,6 +35,10 @@ scene and this one; anything else is refused, naming the key. Non-Boussinesq sce
 masses follow the start's temperature through the closed cavity's volume (``sph_core.effects.
 variable_density``), which a laid-on field would have to respect; not built yet.
 
+The harness starts a suite case's runs the same way (a case's ``start_from``, ``verification.harness``):
+there the source is a run of the store, its record and the final state kept beside it, given to
+:func:`start` directly (``path`` is then ``store:<key>``).
+
 A run interrupted after its start resumes from its own checkpoint (``started_from.json`` names the same
 source); a folder holding any other checkpoint is refused unless ``--fresh``.
 """
@@ -65,13 +69,18 @@ def _source(folder: Path) -> tuple[dict, dict, dict]:
         raise SceneError("--start-from", str(err)) from None
     if found is None:
         raise SceneError("--start-from", f"{folder} holds no checkpoint.npz: give the folder of a finished sphv run")
-    if result.get("status") != "ok":
-        raise SceneError("--start-from", f"the run in {folder} did not end ok ({result.get('status')}): "
-                         "a warm start needs a finished run")
-    if found[1].get("scene_hash") != result.get("scene_hash") or abs(float(found[1]["t"]) - float(result["t_end"])) > 1e-9:
-        raise SceneError("--start-from", f"the checkpoint in {folder} is not the final state of its result.json "
-                         "(another scene or time): rerun the source into its folder")
+    check_final(result, found[1], str(folder))
     return result, found[0], found[1]
+
+
+def check_final(result: dict, meta: dict, where: str, key: str = "--start-from") -> None:
+    """SceneError unless ``meta`` is the final state of a run that ended ok, as ``result`` says."""
+    if result.get("status") != "ok":
+        raise SceneError(key, f"the run in {where} did not end ok ({result.get('status')}): "
+                         "a warm start needs a finished run")
+    if meta.get("scene_hash") != result.get("scene_hash") or abs(float(meta["t"]) - float(result["t_end"])) > 1e-9:
+        raise SceneError(key, f"the checkpoint in {where} is not the final state of its result.json "
+                         "(another scene or time): rerun the source into its folder")
 
 
 def _differing_key(a, b, path: str = "") -> str | None:
@@ -103,12 +112,22 @@ def _value(scene: dict, dotted: str):
     return value
 
 
-def identity(result: dict, folder: Path, meta: dict) -> dict:
-    """What a warm start records of its source."""
+def identity(result: dict, where: str, meta: dict) -> dict:
+    """What a warm start records of its source (``where``: its folder, or the run store's entry)."""
     before = (result.get("started_from") or {}).get("chain_wall_time_s", 0.0)
-    return {"path": str(Path(folder).resolve()), "scene_hash": result["scene_hash"],
+    return {"path": where, "scene_hash": result["scene_hash"],
             "resolution": result["resolution"], "t": float(meta["t"]), "steps": int(meta["steps"]),
-            "wall_time_s": float(result["wall_time_s"]), "source_chain_wall_time_s": float(before) + float(result["wall_time_s"])}
+            "wall_time_s": float(result["wall_time_s"]), "source_chain_wall_time_s": float(before) + float(result["wall_time_s"]),
+            "chain_resumed": resumed(result)}
+
+
+def resumed(result: dict) -> bool:
+    """Whether a run's stepping time (``wall_time_s``, and ``chain_wall_time_s`` of a warm run) misses a
+    part: the run went on from a checkpoint of its own (not from its warm start), or a run of its chain
+    did. Such a figure under-counts, and a cost gate reads none from it (``verification.gates``)."""
+    started = result.get("started_from") or {}
+    own = result.get("resumed_from_t")
+    return (own is not None and own != started.get("t")) or bool(started.get("chain_resumed"))
 
 
 def lay_on(scene: dict, source_scene: dict, fields: dict, meta: dict):
@@ -141,18 +160,25 @@ as the run goes on, do not carry it)."""
 
 
 def prepare(scene: dict, source_folder: str | Path, out_dir: str | Path, fresh: bool = False) -> dict:
-    """Write the warm start into ``out_dir`` as this run's checkpoint (unless ``out_dir`` already holds a
-    checkpoint of this scene's trajectory started from the same source, which the run then resumes or,
-    finished, reports again); return the ``started_from`` record. SceneError (exit 2) on an unusable
-    source or a clashing checkpoint."""
+    """Write the warm start from the finished run in ``source_folder`` into ``out_dir`` (:func:`start`)."""
+    result, fields, meta = _source(Path(source_folder))
+    return start(scene, result, fields, meta, str(Path(source_folder).resolve()), out_dir, fresh)
+
+
+def start(scene: dict, result: dict, fields: dict, meta: dict, where: str, out_dir: str | Path,
+          fresh: bool = False) -> dict:
+    """Write the warm start from a source run (its result, final checkpoint arrays and meta; ``where`` it
+    is kept) into ``out_dir`` as this run's checkpoint (unless ``out_dir`` already holds a checkpoint of
+    this scene's trajectory started from the same source, which the run then resumes or, finished, reports
+    again); return the ``started_from`` record. SceneError (exit 2) on an unusable source or a clashing
+    checkpoint."""
     from sph_core.output import read_checkpoint, write_checkpoint
     from sph_core.runner import trajectory_hash
     from sphv_common.integrity import read_json_checked, write_json_checked
     from sphv_common.provenance import scene_hash
 
-    result, fields, meta = _source(Path(source_folder))
     check_compatible(scene, result["scene"])
-    started = identity(result, Path(source_folder), meta)
+    started = identity(result, where, meta)
     if float(meta["t"]) >= scene["run"]["t_end"]:
         raise SceneError("run.t_end", f"must be later than the source run's end, t = {float(meta['t']):.6g} "
                          "(the warm run's clock goes on from there)")

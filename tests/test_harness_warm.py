@@ -1,0 +1,160 @@
+"""Warm starts in the harness (a suite case's ``start_from``, ``verification.harness``): the start run is
+computed once and its final state kept in the store, the warm run's key and record name it, a stored
+state serves again, a lost or damaged one is recomputed, the bad set-ups are refused before anything
+runs, and a cost gate reads no stepping time from a resumed run."""
+import pytest
+
+from sphv_common.errors import SceneError
+from verification import gates as gates_mod
+from verification.executor import LocalExecutor
+from verification.harness import Run, plan
+from verification.store import RunStore
+from verification.suite_file import load_suite
+from verification.verify import run_suite
+
+SUITE = '''
+name = "warm"
+[[case]]
+id = "sph.rest"
+scene = "cavity_boussinesq"
+solver = "sph"
+set = ["fluid.Ra=1e3", "run.t_end=0.5"]
+levels = [10]
+metrics = ["nu_hot"]
+[[case]]
+id = "sph.warm"
+scene = "cavity_boussinesq"
+solver = "sph"
+set = ["fluid.Ra=1e3", "run.t_end=1.0"]
+levels = [16]
+start_from = {{ level = 10, set = [{start_set}] }}
+metrics = ["nu_hot"]
+  [[case.gate]]
+  metric = "chain_wall_time_s"
+  max = 600
+  reason = "a loose bound for the test: the chain takes a few seconds"
+'''
+
+
+def _suite(tmp_path, start_set='"run.t_end=0.5"', extra=""):
+    path = tmp_path / "warm.toml"
+    path.write_text(SUITE.format(start_set=start_set) + extra)
+    return load_suite(str(path))
+
+
+def test_the_start_run_is_computed_once_kept_and_served_again(tmp_path):
+    suite = _suite(tmp_path)
+    store = RunStore(tmp_path / "store")
+    logs = []
+    runs, gates = run_suite(suite, LocalExecutor(1), store, log=logs.append)
+    rest, warm = runs
+    # the start run is the case sph.rest's run (the same scene, level and code): one computation serves both
+    assert warm.start.key == rest.key and warm.key != rest.key
+    assert [r.source for r in runs] == ["computed", "computed"]
+    assert any("2 to compute" in s for s in logs) and not any("start run" in s for s in logs), logs
+    assert store.get_state(rest.key)[1] == "hit"
+    started = warm.record["started_from"]
+    assert started["path"] == f"store:{rest.key}" and started["resolution"] == 10
+    assert started["t"] == rest.record["t_end"] == 0.5
+    assert started["wall_time_s"] == rest.record["wall_time_s"]
+    assert started["chain_wall_time_s"] == pytest.approx(rest.record["wall_time_s"] + warm.record["wall_time_s"])
+    assert warm.record["harness"]["start"] == rest.key and warm.record["t_end"] == pytest.approx(1.0)
+    assert warm.record["resumed_from_t"] == 0.5 and not started["chain_resumed"]
+    by = {g["name"]: g for g in gates}
+    assert by["sph.warm/chain_wall_time_s:value@finest"]["status"] == "pass"
+    assert by["sph.warm/chain_wall_time_s:value@finest"]["value"] == pytest.approx(started["chain_wall_time_s"])
+
+    # again: both from the store, nothing computed
+    runs2, _ = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
+    assert [r.source for r in runs2] == ["store", "store"]
+    assert runs2[1].record["metrics"]["nu_hot"] == warm.record["metrics"]["nu_hot"]
+
+    # the warm run lost: recomputed from the stored state, the start run not run again
+    store.path(warm.key).unlink()
+    logs = []
+    runs3, _ = run_suite(suite, LocalExecutor(1), store, log=logs.append)
+    assert [r.source for r in runs3] == ["store", "computed"]
+    assert runs3[1].start.source == "store" and not any("start run" in s for s in logs), logs
+    assert runs3[1].record["started_from"]["path"] == started["path"]
+
+    # the state lost as well: the start run is computed again first (its record alone does not serve)
+    store.path(warm.key).unlink()
+    store.state_path(rest.key).unlink()
+    logs = []
+    runs4, _ = run_suite(suite, LocalExecutor(1), store, log=logs.append)
+    assert [r.source for r in runs4] == ["store", "computed"] and runs4[1].start.source == "computed"
+    assert any("after 1 start run of warm starts" in s for s in logs), logs
+    assert store.get_state(rest.key)[1] == "hit"
+
+    # a damaged state is said so and recomputed, never laid on
+    store.path(warm.key).unlink()
+    raw = bytearray(store.state_path(rest.key).read_bytes())
+    raw[len(raw) // 2] ^= 0xFF
+    store.state_path(rest.key).write_bytes(bytes(raw))
+    assert store.get_state(rest.key)[1] == "damaged"
+    logs = []
+    runs5, _ = run_suite(suite, LocalExecutor(1), store, log=logs.append)
+    assert any("damaged final state of sph.warm.start@10" in s for s in logs), logs
+    assert runs5[1].source == "computed" and store.get_state(rest.key)[1] == "hit"
+
+
+@pytest.mark.parametrize("start_set, key, words", [
+    ('"run.t_end=0.5", "fluid.Ra=1e4"', "case 'sph.warm'.start_from", "fluid.Ra"),
+    ('"run.t_end=1.5"', "case 'sph.warm'.start_from", "run.t_end"),
+])
+def test_a_start_run_that_does_not_fit_is_refused_before_anything_runs(tmp_path, start_set, key, words):
+    suite = _suite(tmp_path, start_set=start_set)
+    with pytest.raises(SceneError, match=words) as err:
+        plan(suite)
+    assert err.value.key == key
+
+
+@pytest.mark.parametrize("table, key, words", [
+    ("{ level = 10, set = [] }", "case 'fv.x'.start_from", "cannot start from another run"),
+])
+def test_a_solver_without_warm_starts_is_refused(tmp_path, table, key, words):
+    extra = f'''
+[[case]]
+id = "fv.x"
+scene = "cavity_boussinesq"
+solver = "fv"
+levels = [16]
+start_from = {table}
+metrics = ["nu_hot"]
+'''
+    with pytest.raises(SceneError, match=words) as err:
+        _suite(tmp_path, extra=extra)
+    assert err.value.key == key
+
+
+@pytest.mark.parametrize("table, key", [
+    ("{ level = 1 }", "case 'sph.warm'.start_from.level"),
+    ("{ set = [] }", "case 'sph.warm'.start_from.level"),
+    ("{ level = 10, set = 3 }", "case 'sph.warm'.start_from.set"),
+    ("{ level = 10, from = 3 }", "case 'sph.warm'.start_from.from"),
+    ("10", "case 'sph.warm'.start_from"),
+])
+def test_a_bad_start_from_table_names_its_key(tmp_path, table, key):
+    path = tmp_path / "warm.toml"
+    path.write_text(SUITE.format(start_set="").replace("start_from = { level = 10, set = [] }", f"start_from = {table}"))
+    with pytest.raises(SceneError) as err:
+        load_suite(str(path))
+    assert err.value.key == key
+
+
+def _record(**extra):
+    return {"status": "ok", "wall_time_s": 100.0, "resumed_from_t": None, "metrics": {"nu_hot": 1.0}, **extra}
+
+
+@pytest.mark.parametrize("record, chain", [
+    (_record(), 100.0),                                                    # from rest: its own stepping
+    (_record(resumed_from_t=3.0), None),                                   # resumed: part of it is missing
+    (_record(resumed_from_t=2.0, started_from={"t": 2.0, "chain_wall_time_s": 150.0, "chain_resumed": False}), 150.0),
+    (_record(resumed_from_t=2.5, started_from={"t": 2.0, "chain_wall_time_s": 150.0, "chain_resumed": False}), None),
+    (_record(resumed_from_t=2.0, started_from={"t": 2.0, "chain_wall_time_s": 150.0, "chain_resumed": True}), None),
+    (_record(status="monitor: mach"), None),
+])
+def test_a_cost_gate_reads_no_stepping_time_from_a_resumed_chain(record, chain):
+    run = Run("c", "sph", 10, "h", "k", "d", record=record)
+    assert gates_mod._metric(run, "chain_wall_time_s") == chain
+    assert gates_mod._metric(run, "wall_time_s") == (None if chain is None else 100.0)
