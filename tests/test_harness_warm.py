@@ -64,6 +64,12 @@ def test_the_start_run_is_computed_once_kept_and_served_again(tmp_path):
     assert by["sph.warm/chain_wall_time_s:value@finest"]["status"] == "pass"
     assert by["sph.warm/chain_wall_time_s:value@finest"]["value"] == pytest.approx(started["chain_wall_time_s"])
 
+    from verification.report import write_report
+    summary = write_report(tmp_path / "rep", suite, runs, gates, elapsed_s=0.0)
+    row = next(r for r in summary["runs"] if r["case"] == "sph.warm")
+    assert row["started_from"] == {"level": 10, "key": rest.key, "chain_wall_time_s": started["chain_wall_time_s"]}
+    assert "warm from level 10; the chain" in (tmp_path / "rep" / "report.md").read_text()
+
     # again: both from the store, nothing computed
     runs2, _ = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
     assert [r.source for r in runs2] == ["store", "store"]
