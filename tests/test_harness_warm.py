@@ -48,6 +48,8 @@ def test_the_start_run_is_computed_once_kept_and_served_again(tmp_path):
     logs = []
     runs, gates = run_suite(suite, LocalExecutor(1), store, log=logs.append)
     rest, warm = runs
+    strip = lambda rec: {k: v for k, v in rec.items() if k != "harness"}      # noqa: E731 (case names differ)
+    assert strip(warm.start.record) == strip(rest.record)
     # the start run is the case sph.rest's run (the same scene, level and code): one computation serves both
     assert warm.start.key == rest.key and warm.key != rest.key
     assert [r.source for r in runs] == ["computed", "computed"]
@@ -104,12 +106,14 @@ def test_the_start_run_is_computed_once_kept_and_served_again(tmp_path):
     assert runs5[1].source == "computed" and store.get_state(rest.key)[1] == "hit"
 
 
-@pytest.mark.parametrize("start_set, key, words", [
-    ('"run.t_end=0.5", "fluid.Ra=1e4"', "case 'sph.warm'.start_from", "fluid.Ra"),
-    ('"run.t_end=1.5"', "case 'sph.warm'.start_from", "run.t_end"),
+@pytest.mark.parametrize("start_set, scene, key, words", [
+    ('"run.t_end=0.5", "fluid.Ra=1e4"', "cavity_boussinesq", "case 'sph.warm'.start_from", "fluid.Ra"),
+    ('"run.t_end=1.5"', "cavity_boussinesq", "case 'sph.warm'.start_from", "run.t_end"),
+    ('"run.t_end=0.5"', "cavity_nonboussinesq", "case 'sph.warm'.start_from", "Boussinesq scenes only"),
 ])
-def test_a_start_run_that_does_not_fit_is_refused_before_anything_runs(tmp_path, start_set, key, words):
+def test_a_start_run_that_does_not_fit_is_refused_before_anything_runs(tmp_path, start_set, scene, key, words):
     suite = _suite(tmp_path, start_set=start_set)
+    suite.case("sph.warm").scene = suite.case("sph.rest").scene.with_name(f"{scene}.toml")
     with pytest.raises(SceneError, match=words) as err:
         plan(suite)
     assert err.value.key == key
@@ -164,3 +168,29 @@ def test_a_cost_gate_reads_no_stepping_time_from_a_resumed_chain(record, chain):
     run = Run("c", "sph", 10, "h", "k", "d", record=record)
     assert gates_mod._metric(run, "chain_wall_time_s") == chain
     assert gates_mod._metric(run, "wall_time_s") == (None if chain is None else 100.0)
+
+
+def test_two_cases_that_start_from_the_same_run_share_it(tmp_path):
+    extra = '''
+[[case]]
+id = "sph.warm.other"
+scene = "cavity_boussinesq"
+solver = "sph"
+set = ["fluid.Ra=1e3", "run.t_end=1.0"]
+levels = [12]
+start_from = { level = 10, set = ["run.t_end=0.5"] }
+metrics = ["nu_hot"]
+'''
+    suite = _suite(tmp_path, extra=extra)
+    store = RunStore(tmp_path / "store")
+    runs, _ = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
+    rest, warm, other = runs
+    assert warm.start is not other.start and warm.start.key == other.start.key == rest.key
+    assert [r.source for r in runs] == ["computed"] * 3
+    assert other.record["started_from"]["path"] == warm.record["started_from"]["path"] == f"store:{rest.key}"
+    # from a stored state, too: both warm runs lost, both recomputed from the one state
+    for r in (warm, other):
+        store.path(r.key).unlink()
+    runs2, _ = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
+    assert [r.source for r in runs2] == ["store", "computed", "computed"]
+    assert runs2[2].record["started_from"]["t"] == 0.5

@@ -205,12 +205,15 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
     for run in second_wave:
         src = run.start
         if src.key in states:
+            src.record, src.source = starts[src.key].record, starts[src.key].source
             ready.append(run)
         else:
             status = (src.record or {}).get("status", src.note or src.source)
             run.source, run.note = "error", f"its start run {src.case_id}@{src.level} has no final state ({status})"
             log(f"  {run.case_id}@{run.level}: not run, {run.note}")
-    _wave(ready, lambda r: {"start": {"key": r.start.key, "record": r.start.record, "state": states[r.start.key]}},
+    # two cases may start from the same run: its record is on the first case's start Run (``starts``)
+    _wave(ready, lambda r: {"start": {"key": r.start.key, "record": starts[r.start.key].record,
+                                      "state": states[r.start.key]}},
           suite, records, executor, store, force, log, t0, states)
     return runs
 

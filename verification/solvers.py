@@ -142,9 +142,15 @@ the driver takes it out before the record is stored."""
 
 
 def check_start(scene: dict, source_scene: dict) -> None:
-    """The warm start's scene checks, made before anything runs (``verification.warm_start``): the same
-    scene but for resolution, run control and start, and a source that ends before this run does."""
+    """The warm start's scene checks, made before anything runs (``verification.warm_start``): a Boussinesq
+    scene, the same as the source's but for resolution, run control and start, and a source that ends
+    before this run does."""
+    from sph_core.registry import Config
+
     from . import warm_start
+    if Config.of(scene, has_walls=True).variable_density:     # what warm_start.lay_on refuses, said at once
+        raise SceneError("effects", "a warm start is built for Boussinesq scenes only (here the rest density "
+                         "follows temperature, and the masses with it)")
     warm_start.check_compatible(scene, source_scene)
     if source_scene["run"]["t_end"] >= scene["run"]["t_end"]:
         raise SceneError("run.t_end", f"must be later than the start run's end, {source_scene['run']['t_end']!r} "
