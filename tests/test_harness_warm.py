@@ -194,3 +194,25 @@ metrics = ["nu_hot"]
     runs2, _ = run_suite(suite, LocalExecutor(1), store, log=lambda s: None)
     assert [r.source for r in runs2] == ["store", "computed", "computed"]
     assert runs2[2].record["started_from"]["t"] == 0.5
+
+
+def test_a_stability_study_may_start_warm(tmp_path):
+    path = tmp_path / "stab.toml"
+    path.write_text('''
+name = "stab"
+[[stability]]
+id = "stability.warm"
+scene = "cavity_boussinesq"
+set = ["fluid.Ra=1e3", "run.t_end=1.0"]
+level = 16
+start_from = { level = 10, set = ["run.t_end=0.5", "run.steady_tolerance=1e-3"] }
+expect = "bounded"
+why = "a warm start"
+''')
+    suite = load_suite(str(path))
+    case = suite.case("stability.warm")
+    assert case.start_from == {"level": 10, "overrides": ["run.t_end=0.5", "run.steady_tolerance=1e-3"]}
+    (run,) = plan(suite)
+    # the study's own steady_tolerance=0 (it runs to t_end) is followed by the start's overrides
+    assert run.start.scene["run"]["steady_tolerance"] == 1e-3 and run.scene["run"]["steady_tolerance"] == 0
+    assert run.start.level == 10 and run.start.scene["resolution"] == 10

@@ -117,6 +117,24 @@ def test_the_time_to_steady_state_and_the_verdicts_on_known_histories(tmp_path):
     assert early["verdict"] == "pass" and "before the first" in early["note"]
 
 
+def test_a_warm_started_case_is_steady_and_on_for_as_long_again_from_its_start(tmp_path):
+    """Warm from t = 20, flat from t = 30 (5-unit window: the criterion reads 0 at t = 35, 15 units after
+    the start): t_end 60 is on for as long again (25 more), t_end 45 is not (10 more), though both are
+    past t_end / 2 counted from 0."""
+    for t_end, verdict in ((60.0, "pass"), (45.0, "fail")):
+        suite = _suite(tmp_path, overrides=f'"run.t_end={t_end}"')
+        run = _run(suite, "ok", t_end, t_flat=30.0)[0]
+        h = run.record["history"]
+        keep = [i for i, t in enumerate(h["t"]) if t > 20.0]
+        run.record["history"] = {k: [v[i] for i in keep] for k, v in h.items()}
+        run.record["started_from"] = {"t": 20.0}
+        row = outcome(suite.stability[0], suite.case("stability.x"), [run])
+        assert row["t_steady"] == pytest.approx(35.0) and row["t_start"] == 20.0
+        assert row["verdict"] == verdict, row["note"]
+        if verdict == "fail":
+            assert "halfway from its warm start at t = 20 to t_end, 32.5" in row["note"]
+
+
 REAL = '''
 name = "stab-real"
 [[stability]]

@@ -17,7 +17,8 @@ From the run's result record (its ``history``, sampled every ``run.diagnostics_e
 The verdict of each ``expect``:
 
 * ``steady`` -- the run ended "ok" at ``run.t_end`` and t_s <= t_end / 2: steady, then on for as
-  long again with every monitor green (issue #11);
+  long again with every monitor green (issue #11); a warm-started run (``start_from``) counts both from
+  its start, the source's end time;
 * ``bounded`` -- the run ended "ok" at ``run.t_end`` (a case that is unsteady or nearly so: the
   monitors bound it; the report states whether it became steady);
 * ``stops`` -- a monitor stopped it (the one named by ``monitor``, if given): the case is beyond the
@@ -105,7 +106,8 @@ def outcome(study, case, runs) -> dict:
            "steady_tolerance": study.steady_tolerance, "peaks": {}, "nu_hot": None, "reference": study.reference,
            "reference_nu_hot": None, "wall_time_s": rec.get("wall_time_s"), "particles": rec.get("particles"),
            "checkpoint_every": runc.get("checkpoint_every"), "kept_checkpoint": rec.get("kept_checkpoint"),
-           "verdict": "fail", "note": run.note if run is not None else "no run"}
+           "verdict": "fail", "note": run.note if run is not None else "no run",
+           "t_start": (rec.get("started_from") or {}).get("t", 0.0)}
     history = rec.get("history") or {}
     if not history.get("t"):
         out["note"] = out["note"] or "no history recorded (run.diagnostics_every = 0?)"
@@ -153,8 +155,11 @@ def _verdict(study, row) -> tuple[str, str]:
         return "pass", f"ran to t = {reached:.4g} with every monitor green; {steady_text}"
     if t_s is None:
         return "fail", f"ran to t = {reached:.4g} with every monitor green but {steady_text}"
-    if not on_for_as_long_again(t_s, 0.0, t_end):
-        return "fail", f"{steady_text}, later than t_end / 2 = {0.5 * t_end:.4g}: not on for as long again"
+    t0 = row.get("t_start") or 0.0
+    if not on_for_as_long_again(t_s, t0, t_end):
+        half = (f"t_end / 2 = {0.5 * t_end:.4g}" if t0 == 0 else
+                f"halfway from its warm start at t = {t0:.4g} to t_end, {t0 + 0.5 * (t_end - t0):.4g}")
+        return "fail", f"{steady_text}, later than {half}: not on for as long again"
     return "pass", f"{steady_text}; ran on to t = {reached:.4g} with every monitor green"
 
 

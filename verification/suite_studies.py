@@ -79,6 +79,9 @@ at one resolution, with the scene's own stop at steady state switched off (``run
     monitor = "density"                   # stops only, optional: the monitor expected to trip
     steady_tolerance = 1e-3               # optional: the steady criterion's tolerance (sph_core.monitors.steady)
     reference = "fv.boussinesq.ra1e6"     # optional: a case of this suite at the same parameters, compared
+    start_from = { level = 100, set = ["run.t_end=60", "run.steady_tolerance=1e-3"] }
+                                          # optional: a warm start, as in a [[case]] (verification.suite_file);
+                                          # steady and on for as long again are then counted from its start
     why = "what makes the case hard, or why it is beyond the method"   # required
 
 Bad input raises :class:`sphv_common.errors.SceneError` naming the key (exit 2).
@@ -90,7 +93,7 @@ from pathlib import Path
 
 from sphv_common.errors import SceneError
 
-from .suite_file import Case, _need, find_scene
+from .suite_file import Case, _need, _start_from, find_scene
 
 REGIME_CHECKS = ("limit", "monotonic", "order", "grid", "record")
 STABILITY_EXPECT = ("steady", "bounded", "stops")
@@ -404,7 +407,7 @@ def stability(raw: dict, index: int, suite_path: Path) -> tuple[StabilityStudy, 
     """The study of one ``[[stability]]`` table and its one SPH case (id: the study's)."""
     where = f"stability[{index}]"
     _unknown(raw, {"id", "title", "scene", "set", "level", "expect", "monitor", "steady_tolerance", "reference",
-                   "why"}, where)
+                   "why", "start_from"}, where)
     sid = _need(raw, "id", where, str)
     where = f"stability {sid!r}"
     level = _count(raw, "level", where)
@@ -430,6 +433,8 @@ def stability(raw: dict, index: int, suite_path: Path) -> tuple[StabilityStudy, 
     case = Case(id=sid, scene=find_scene(_need(raw, "scene", where, str), suite_path, f"{where}.scene"),
                 solver="sph", levels=[level], metrics=["nu_hot"], overrides=list(overrides) + ["run.steady_tolerance=0"],
                 title=study.title, study=sid)
+    from .solvers import get
+    case.start_from = _start_from(raw.get("start_from"), get("sph"), f"{where}.start_from")
     return study, case
 
 
