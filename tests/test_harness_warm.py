@@ -105,6 +105,14 @@ def test_the_start_run_is_computed_once_kept_and_served_again(tmp_path):
     assert any("damaged final state of sph.warm.start@10" in s for s in logs), logs
     assert runs5[1].source == "computed" and store.get_state(rest.key)[1] == "hit"
 
+    # the run recomputed for its own case (a damaged record) with no state: the older state goes with it
+    path = store.path(rest.key)
+    path.write_text(path.read_text().replace('"status": "ok"', '"status": "OK"', 1))
+    case_only = load_suite(str(tmp_path / "warm.toml"))
+    case_only.cases = case_only.cases[:1]
+    runs6, _ = run_suite(case_only, LocalExecutor(1), store, log=lambda s: None)
+    assert runs6[0].source == "computed" and store.get_state(rest.key)[1] == "missing"
+
 
 @pytest.mark.parametrize("start_set, scene, key, words", [
     ('"run.t_end=0.5", "fluid.Ra=1e4"', "cavity_boussinesq", "case 'sph.warm'.start_from", "fluid.Ra"),

@@ -249,6 +249,8 @@ def _wave(todo: list[Run], options, suite, records, executor, store, force, log,
             if run.complete:
                 if j == 0:
                     store.put(run.key, rec)
+                    if state is None:
+                        store.drop_state(run.key)     # an older computation's state would not match this record
                 if _records_for(suite, records, run) and not run.is_start:
                     records.put(run.case_id, run.level, run.key, rec)
         log(f"  [{n}/{len(unique)}] {first.case_id}@{first.level}: {result.get('status')}, "

@@ -105,6 +105,11 @@ class RunStore:
         from sphv_common.integrity import write_npz_checked
         return write_npz_checked(self.state_path(key), arrays, meta)
 
+    def drop_state(self, key: str) -> None:
+        """Remove the final state of run ``key``, if any: its record was written again without one, and
+        a state must be the final state of the record beside it."""
+        self.state_path(key).unlink(missing_ok=True)
+
 
 class Records:
     """The tracked folder of committed result records of one suite."""
