@@ -227,7 +227,7 @@ def _wave(todo: list[Run], options, suite, records, executor, store, force, log,
     for run in todo:
         same.setdefault(run.key, []).append(run)
     unique = [group[0] for group in same.values()]
-    tasks = [(r.solver, r.scene, options(r)) for r in unique]
+    tasks = [(r.solver, r.scene, options(r)) if options(r) else (r.solver, r.scene) for r in unique]
     for n, (i, result) in enumerate(executor.run(tasks, use_cache=not force), 1):
         first = unique[i]
         if isinstance(result, BaseException):
