@@ -56,10 +56,10 @@ class Solver:
     reads: tuple[str, ...] = ()          # scene sections that decide the numbers (() = all)
     ignores: tuple[str, ...] = ()        # dotted keys within them that do not (output control)
     ignores_at_zero: tuple[str, ...] = ()
-    warm_start: bool = False             # can start from another run's final state (``start``)
     """Dotted keys that decide the numbers only when set: the SPH runner's steps land on its output and
     checkpoint times (``sph_core.runner``), so a cadence changes the trajectory, and a cadence of 0
     (none, the default) is left out of the hash, as it was before these keys counted."""
+    warm_start: bool = False             # can start from another run's final state (``start``)
 
     def relevant(self, scene: dict) -> dict:
         """The part of a resolved scene this solver's numbers depend on."""
