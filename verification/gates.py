@@ -54,7 +54,7 @@ whose chain holds one: its figure counts only the last command's stepping (``war
 def _metric(run, metric):
     if run.record is None:
         return None
-    if metric in COST_METRICS and "metrics" in run.record and metric not in run.record["metrics"]:
+    if metric in COST_METRICS:
         from .warm_start import resumed
         rec = run.record
         if resumed(rec) or rec.get("status") != "ok":
