@@ -4,7 +4,16 @@
   SIGKILL after their first checkpoint, started again with the same arguments,
   stopped with SIGINT / SIGTERM after the next checkpoint (exit 130 / 143, a
   result with status `interrupted`), and started once more to the end; the
-  final state equals an uninterrupted run's bit for bit (1 thread).
+  final state equals an uninterrupted run's bit for bit (1 thread). The SPH
+  runs, the uninterrupted one included, are separate processes compiled with
+  strict IEEE arithmetic (``SPHV_FASTMATH=0``): under fast-math a pass loaded
+  from Numba's cache and the same pass compiled afresh may contract and order
+  its sums differently, so two processes need not agree at round-off
+  (2026-12-20: this Poiseuille run to t = 6, 8003 steps, in process against
+  ``sphv run``: x apart by up to 8.6e-13 whenever one of the two loaded its
+  passes from the cache, equal whenever both compiled them). What a resume
+  must show is that it restores the state exactly; strict arithmetic takes
+  the compiler out of that comparison.
 * A truncated or altered checkpoint, result or cache entry is refused by its
   checksum (the cache recomputes instead).
 * A write that fails (ENOSPC, simulated by failing the write or the rename)
@@ -38,8 +47,8 @@ REF_SET = ["fluid.Ra=1e4", "reference.grid=12", "reference.tolerance=1e-14", "re
            "reference.checkpoint_every=10"]
 
 
-def _start(args, cwd):
-    return subprocess.Popen([sys.executable, "-m", "verification", *args], cwd=cwd,
+def _start(args, cwd, env=None):
+    return subprocess.Popen([sys.executable, "-m", "verification", *args], cwd=cwd, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
@@ -58,17 +67,17 @@ def _wait_for_new_checkpoint(proc, path, old_inode=None, timeout=120.0):
     raise AssertionError("no checkpoint appeared")
 
 
-def _kill_interrupt_finish(args, out, cwd, stop_signal):
+def _kill_interrupt_finish(args, out, cwd, stop_signal, env=None):
     """SIGKILL after the first checkpoint, ``stop_signal`` after the next one, then run to the end."""
     ckpt = out / "checkpoint.npz"
-    first = _start(args, cwd)
+    first = _start(args, cwd, env)
     _wait_for_new_checkpoint(first, ckpt)
     first.send_signal(signal.SIGKILL)
     first.wait()
     inode = os.stat(ckpt).st_ino        # after the death: a later checkpoint of the first run is not "new"
     assert not (out / "result.json").exists()          # it died mid-run
 
-    second = _start(args, cwd)
+    second = _start(args, cwd, env)
     _wait_for_new_checkpoint(second, ckpt, inode)
     second.send_signal(stop_signal)
     _, err = second.communicate(timeout=120)
@@ -76,31 +85,35 @@ def _kill_interrupt_finish(args, out, cwd, stop_signal):
     stopped = read_json_checked(out / "result.json")
     assert stopped["status"].startswith(f"interrupted: {signal.Signals(stop_signal).name}"), stopped["status"]
 
-    third = subprocess.run([sys.executable, "-m", "verification", *args], cwd=cwd, capture_output=True,
+    third = subprocess.run([sys.executable, "-m", "verification", *args], cwd=cwd, env=env, capture_output=True,
                            text=True, timeout=300)
     return stopped, third
 
 
 def test_sph_run_killed_interrupted_and_resumed_ends_bit_for_bit(tmp_path):
-    from sph_core import run
-
+    strict = {**os.environ, "SPHV_FASTMATH": "0"}   # the module docstring says why
     out = tmp_path / "run"
-    args = ["run", str(SCENES / "poiseuille.toml"), *sum((["--set", s] for s in POIS_SET), []),
-            "--out", str(out), "--threads", "1"]
-    stopped, third = _kill_interrupt_finish(args, out, tmp_path, signal.SIGINT)
+    common = ["run", str(SCENES / "poiseuille.toml"), *sum((["--set", s] for s in POIS_SET), []), "--threads", "1"]
+    args = [*common, "--out", str(out)]
+    stopped, third = _kill_interrupt_finish(args, out, tmp_path, signal.SIGINT, strict)
     assert third.returncode == 0, third.stderr
     final = read_json_checked(out / "result.json")
     assert 0.0 < final["resumed_from_t"] < 6.0 and final["status"] == "ok"
     # the SIGINT checkpoint holds the state at the interrupt, which the last start resumed from
     assert final["resumed_from_t"] == pytest.approx(stopped["t_end"], abs=0)
 
-    whole = run(scene("poiseuille", *POIS_SET), threads=1)
+    uninterrupted = tmp_path / "whole"
+    done = subprocess.run([sys.executable, "-m", "verification", *common, "--out", str(uninterrupted)],
+                          cwd=tmp_path, env=strict, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    whole_meta = read_json_checked(uninterrupted / "result.json")
+    assert whole_meta["resumed_from_t"] is None
     fields, meta = read_npz_checked(out / "checkpoint.npz")
-    assert meta["steps"] == whole.result["steps"] == final["steps"]
-    fields = {k: v for k, v in fields.items() if "." not in k}   # the fluid's (walls.*, history.* beside them)
-    assert set(fields) == set(whole.fields)
-    for name, arr in whole.fields.items():
-        assert np.array_equal(fields[name], arr), name        # bit for bit, not within a tolerance
+    whole, meta_whole = read_npz_checked(uninterrupted / "checkpoint.npz")
+    assert meta["steps"] == meta_whole["steps"] == whole_meta["steps"] == final["steps"]
+    assert set(fields) == set(whole) and "x" in fields
+    for name, arr in whole.items():                           # the fluid's, the walls' and the history
+        assert np.array_equal(fields[name], arr, equal_nan=True), name   # bit for bit, not within a tolerance
 
 
 def test_reference_killed_terminated_and_resumed_ends_bit_for_bit(tmp_path):
