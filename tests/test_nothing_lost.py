@@ -10,8 +10,9 @@
   from Numba's cache and the same pass compiled afresh may contract and order
   its sums differently, so two processes need not agree at round-off
   (2026-12-20: this Poiseuille run to t = 6, 8003 steps, in process against
-  ``sphv run``: x apart by up to 8.6e-13 whenever one of the two loaded its
-  passes from the cache, equal whenever both compiled them). What a resume
+  ``sphv run``: equal when the in-process run compiled its passes afresh,
+  x apart by up to 8.6e-13 when it loaded them from the cache, as
+  ``NUMBA_DEBUG_CACHE=1`` showed). What a resume
   must show is that it restores the state exactly; strict arithmetic takes
   the compiler out of that comparison.
 * A truncated or altered checkpoint, result or cache entry is refused by its
