@@ -110,6 +110,16 @@ PREFIX = {"fluid": "f", "walls": "w"}
 _ROLE = re.compile(r"\b([dst]|prm)_([A-Za-z0-9_]+)")
 
 
+def _flags_literal(flags) -> str:
+    """The fast-math flags as source text in sorted order. A set's repr follows the string hashes,
+    which change from process to process (PYTHONHASHSEED), and the generated module is named by the
+    hash of its text: written as ``{flags!r}`` the same pass got another name, and was compiled
+    afresh instead of loaded from the cache, in most processes."""
+    if isinstance(flags, (set, frozenset)):
+        return "{" + ", ".join(repr(f) for f in sorted(flags)) + "}"
+    return repr(flags)
+
+
 def _indent(block: str, n: int) -> list[str]:
     return [" " * n + line for line in block.strip("\n").splitlines() if line.strip()]
 
@@ -137,7 +147,7 @@ def generate_source(spec: PassSpec) -> tuple[str, list[str]]:
             arrays.add(f"{sp}_h")
     args = ["grid", "ipx", "ipy"] + ([] if hp else ["h"]) + [f"prm_{p}" for p in prms] + sorted(arrays)
 
-    lines = [f"@njit(parallel=True, cache=True, fastmath={FASTMATH!r})",
+    lines = [f"@njit(parallel=True, cache=True, fastmath={_flags_literal(FASTMATH)})",
              f"def {spec.name}({', '.join(args)}):"]
     body = [f"for a in prange({tp}_x.size):", f"    xa = {tp}_x[a]", f"    ya = {tp}_y[a]",
             f"    ha = {tp}_h[a]" if hp else "    ha = h"]

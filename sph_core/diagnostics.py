@@ -92,6 +92,29 @@ def totals(sim) -> dict[str, float]:
     return out
 
 
+OPPOSITE = {"left": "right", "right": "left", "bottom": "top", "top": "bottom"}
+
+
+def heat_moment(sim) -> float | None:
+    """The heat's first moment between a hot and a cold wall, M = sum_a m_a T_a s_a, with s_a the
+    particle's distance from the hot wall over the wall-to-wall distance (0 at the hot wall, 1 at
+    the cold one); None unless two opposite walls are held at different fixed temperatures. Its
+    rate is the planes' mean heat flux less the cold wall's (:func:`.monitors.steady`)."""
+    f = sim.fluid
+    if f.T is None or sim.scene.get("case") != "cavity":
+        return None
+    dom = sim.scene["domain"]
+    fixed = [s for s in SIDES if dom[s]["kind"] == "wall" and dom[s].get("thermal") == "fixed"]
+    if len(fixed) < 2:
+        return None
+    hot, cold = _hot_and_cold(sim.scene)
+    if OPPOSITE[hot] != cold or dom[hot]["temperature"] == dom[cold]["temperature"]:
+        return None
+    lx, ly = sim.layout.size
+    s = {"left": f.x / lx, "right": 1.0 - f.x / lx, "bottom": f.y / ly, "top": 1.0 - f.y / ly}[hot]
+    return float(np.sum(f.m * f.T * s))
+
+
 def sample(sim, px, py, names) -> dict[str, np.ndarray]:
     """The fluid fields ``names`` at the points (px, py), by the linear MLS probe (NaN where no fluid is near)."""
     f = sim.fluid

@@ -459,6 +459,9 @@ class Simulation:
             sample["p_th_ratio"] = self.p_th_ratio
         sample.update(monitors.measures(self, dt))
         sample.update({f"heat_{side}": q for side, q in diagnostics.wall_heat(self).items() if q != 0.0})
+        moment = diagnostics.heat_moment(self)
+        if moment is not None:
+            sample["heat_moment"] = moment
         earlier = len(self.history.get("t", []))
         for key, value in sample.items():
             self.history.setdefault(key, [math.nan] * (earlier if key != "t" else 0)).append(float(value))

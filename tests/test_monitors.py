@@ -33,6 +33,37 @@ def test_an_adiabatic_side_near_zero_is_not_watched():
     assert steady(h, RUNC) > 0.1
 
 
+def test_a_core_still_filling_with_heat_is_not_steady():
+    """Kinetic energy and wall heats flat (heat 2 in, 2 out), the heat's first moment still moving at
+    0.02 per time unit: the residual is that rate over the wall heat, 0.01 (the planes' mean flux
+    imbalance; the 5 % of the half-window spacing, as above), and with the moment flat it is zero."""
+    h = _history(lambda t: np.full_like(t, 1.0), lambda t: np.full_like(t, 2.0), lambda t: np.zeros_like(t))
+    t = np.asarray(h["t"])
+    h["heat_moment"] = list(0.3 + 0.02 * t)
+    assert steady(h, RUNC, ("left", "right")) == pytest.approx(0.01, rel=0.06)
+    h["heat_moment"] = list(np.full_like(t, 0.3))
+    assert steady(h, RUNC, ("left", "right")) < 1e-12
+
+
+def test_the_thermodynamic_pressure_is_watched_on_the_scale_of_its_departure():
+    """P falling by 4e-4 of itself per time unit at P = 0.93 (issue #9's early stops): 4e-4 / 0.07 of
+    its departure from 1, so not steady at a tolerance of 1e-3, though P on its own scale would be."""
+    h = _history(lambda t: np.full_like(t, 1.0), lambda t: np.full_like(t, 2.0), lambda t: np.zeros_like(t))
+    t = np.asarray(h["t"])
+    h["p_th_ratio"] = list(0.93 * (1 - 4e-4 * (t - 7.5)))      # 0.93 at the middle of the window t = 5..10
+    assert steady(h, RUNC, ("left", "right")) == pytest.approx(0.93 * 4e-4 / 0.07, rel=0.06)
+
+
+def test_a_watched_quantity_with_nan_in_the_window_gives_none():
+    """A key first recorded after a resume is NaN-padded: the criterion waits for a full window of it
+    rather than reading the NaN as no change (max(0, nan) is 0 in Python)."""
+    h = _history(lambda t: np.full_like(t, 1.0), lambda t: np.full_like(t, 2.0), lambda t: np.zeros_like(t))
+    h["heat_moment"] = [np.nan] * 35 + [0.3] * 6
+    assert steady(h, RUNC, ("left", "right")) is None
+    h["heat_moment"] = [np.nan] * 5 + [0.3] * 36
+    assert steady(h, RUNC, ("left", "right")) < 1e-12
+
+
 def test_short_history_gives_none():
     h = _history(lambda t: 1 + 0 * t, lambda t: 1 + 0 * t, lambda t: 0 * t, n=5)
     assert steady(h, RUNC) is None
@@ -70,3 +101,52 @@ def test_a_quantity_first_recorded_after_a_resume_is_padded_with_nan():
     assert len(sim.history["t"]) == 3 and len(sim.history["kinetic_energy"]) == 3
     assert np.isnan(sim.history["rms_mach"][:2]).all() and np.isfinite(sim.history["rms_mach"][2])
     assert sim.history["dt"] == [pytest.approx(np.nan, nan_ok=True)] * 2 + [1e-3]
+
+
+def test_a_conducting_cavity_stops_steady_with_its_heat_moment_settled():
+    """The heat's first moment in a real run: the Ra = 10 cavity (close to pure conduction) at 12 per
+    side, the stop at steady state on. The moment is recorded at every diagnostics time; the run stops
+    steady before t_end; and the moment then is that of the conduction profile theta = 1/2 - x on the
+    particles, sum m (1/2 - x) x, within 0.3 % (measured 0.05 %: the particles' T departs from the
+    linear profile by at most 0.0027, and Ra = 10 convects 0.1 % of the heat, nu_hot 0.9988). That sum
+    is -1/12 less 1.9 %: the masses tile 1/1.0105 of the square at h = 1.3 dx, and the lattice's
+    midpoint sum of the quadratic is off by dx^2 / 12."""
+    from .conftest import run_case
+
+    result, outcome = run_case("cavity_boussinesq", "resolution=12", "fluid.Ra=10", "run.t_end=40",
+                               "run.diagnostics_every=0.1", "run.steady_tolerance=1e-3", threads=1)
+    h, f = result["history"], outcome.sim.fluid
+    assert result["stopped_by"] == "steady_state" and result["t_end"] < 40, result["status"]
+    assert len(h["heat_moment"]) == len(h["t"]) and np.isfinite(h["heat_moment"]).all()
+    assert h["heat_moment"][-1] == pytest.approx(float(np.sum(f.m * (0.5 - f.x) * f.x)), rel=0.003)
+
+
+@pytest.mark.parametrize("hot, cold", [("left", "right"), ("right", "left"), ("bottom", "top"), ("top", "bottom")])
+def test_the_heat_moment_is_measured_from_the_hot_wall_whichever_side_it_is(hot, cold):
+    """s runs from the hot wall (0) to the cold one (1) in every orientation: with T = 1/2 - s laid on
+    the particles the moment is sum m (1/2 - s) s; walls not opposite, or at one temperature, give None."""
+    from sph_core import diagnostics
+    from sph_core.simulation import Simulation
+    from .conftest import scene
+
+    sides = {"left", "right", "bottom", "top"}
+    sets = [f"domain.{hot}.thermal='fixed'", f"domain.{hot}.temperature=0.5",
+            f"domain.{cold}.thermal='fixed'", f"domain.{cold}.temperature=-0.5"]
+    sets += [f"domain.{s}.thermal='adiabatic'" for s in sides - {hot, cold}]
+    sim = Simulation(scene("cavity_boussinesq", "resolution=8", *sets))
+    f = sim.fluid
+    s = {"left": f.x, "right": 1 - f.x, "bottom": f.y, "top": 1 - f.y}[hot]
+    f.T[:] = 0.5 - s
+    assert diagnostics.heat_moment(sim) == pytest.approx(float(np.sum(f.m * (0.5 - s) * s)), rel=1e-12)
+    sim.scene["domain"][cold]["temperature"] = 0.5
+    assert diagnostics.heat_moment(sim) is None
+
+
+def test_no_heat_moment_between_walls_that_are_not_opposite():
+    from sph_core import diagnostics
+    from sph_core.simulation import Simulation
+    from .conftest import scene
+
+    sim = Simulation(scene("cavity_boussinesq", "resolution=8", "domain.right.thermal='adiabatic'",
+                           "domain.top.thermal='fixed'", "domain.top.temperature=-0.5"))
+    assert diagnostics.heat_moment(sim) is None

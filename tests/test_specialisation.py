@@ -82,3 +82,20 @@ def test_jit_cache_is_keyed_on_every_source_file(tmp_path, monkeypatch):
     pressure = copy / "effects" / "pressure.py"
     pressure.write_text(pressure.read_text() + "\n# edited\n")
     assert jit_cache.source_digest() != before
+
+
+def test_generated_pass_text_does_not_depend_on_the_hash_seed():
+    """A generated pass is named by the hash of its text (sph_core.assembly), so its text must be the
+    same in every process: two interpreters with different PYTHONHASHSEED (which orders a set's repr,
+    the fast-math flags' among them) generate the same rates pass of the Boussinesq cavity."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("from tests.conftest import scene; from sph_core.simulation import Simulation; "
+            "import hashlib; s = Simulation(scene('cavity_boussinesq', 'resolution=8')); "
+            "print(hashlib.sha256(s.passes['rates'][3].encode()).hexdigest())")
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    digests = {subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, text=True, check=True,
+                              env={**os.environ, "PYTHONHASHSEED": seed}).stdout.strip() for seed in ("1", "2", "3")}
+    assert len(digests) == 1 and "" not in digests, digests
