@@ -19,11 +19,10 @@ came, not only whether it tripped.
 
 Steady state (:func:`steady`): over the last ``run.steady_window`` time units
 the relative change of every monitored total (kinetic energy, the heat of
-each fixed-temperature wall side, the heat's first moment between a hot and
-a cold wall and, where the rest density follows temperature, the
-thermodynamic pressure), from the mean of the window's first half to that of
-its second, per time unit, is below ``run.steady_tolerance``. One criterion
-for every scene.
+each fixed-temperature wall side, and, relative to that heat, the heat
+content and its first moment between a hot and a cold wall), from the mean
+of the window's first half to that of its second, per time unit, is below
+``run.steady_tolerance``. One criterion for every scene.
 """
 from __future__ import annotations
 
@@ -109,25 +108,24 @@ def steady(history: dict[str, list[float]], runc: dict, sides=None) -> float | N
     adiabatic side's heat is noise about zero, and its relative change says
     nothing.
 
-    The heat's first moment between the walls, M = sum_a m_a T_a s_a (``heat_moment``,
-    s the distance from the hot wall over the wall-to-wall distance L;
-    :func:`.diagnostics.heat_moment`), changes relative to the wall heat Q
-    (the largest mean |heat_SIDE| of the watched sides): with q the heat flux,
-    dM/dt = (1/L) integral q.n dV - Q_cold, the mean over the planes between
-    the walls of the heat each carries less the cold wall's, zero at a steady
-    state whatever the discretisation, so |dM/dt| / Q is the planes' mean
-    relative flux imbalance. It catches a core that still gains heat on the
-    hot side while the walls and the kinetic energy have settled (issue #8:
-    at Ra 1e6, 200 per side, a chain run read steady with the mid-plane heat
-    2.8 % below the hot wall's).
-
-    The thermodynamic pressure ratio P = p_th / p0 (``p_th_ratio``, where the
-    rest density follows temperature) changes relative to its departure from
-    the start, |1 - P|, not to P itself: the gas that sets P cools for a long
-    time after the flow and the wall heats have settled, and on its own scale
-    that cooling reads as steady (issue #9: at epsilon 0.6, Ra 1e5, 100 per
-    side, the runs stopped with P still falling by 4e-4 of itself per time unit,
-    6e-3 of 1 - P; run on, P moved by a further 0.3 % of itself).
+    Two totals change relative to the wall heat Q (the largest mean |heat_SIDE|
+    of the watched sides), not to their own size, which may be near zero: the
+    heat content H = sum_a m_a T_a (``heat``), whose rate is the walls' net heat
+    (zero at a steady state; where the rest density follows temperature it
+    also fixes the thermodynamic pressure, P = 1 + 2 epsilon H / M exactly, so
+    a gas still cooling reads as unsteady: issue #9's runs at epsilon 0.6,
+    Ra 1e5, 100 per side stopped with P still falling by 4e-4 of itself per
+    time unit, and P moved by a further 0.3 % when run on), and the heat's first
+    moment between the walls, M = sum_a m_a T_a s_a (``heat_moment``, s the
+    distance from the hot wall over the wall-to-wall distance L;
+    :func:`.diagnostics.heat_moment`), whose rate is (1/L) integral q.n dV -
+    Q_cold, the mean over the planes between the walls of the heat each
+    carries less the cold wall's, so |dM/dt| / Q is the planes' mean relative
+    flux imbalance, zero at a steady state whatever the discretisation. The
+    moment catches a core that still gains heat on the hot side while the
+    walls and the kinetic energy have settled (issue #8: at Ra 1e6, 200 per
+    side, a chain run read steady with the mid-plane heat 2.8 % below the hot
+    wall's).
 
     A watched total with NaN in the window (a quantity first recorded after
     a resume from an older checkpoint, padded so) gives None: not yet known.
@@ -142,28 +140,23 @@ def steady(history: dict[str, list[float]], runc: dict, sides=None) -> float | N
     if not first.any() or not second.any():
         return None
     window_mask = first | second
-
-    def watched(key):
-        return key in ("kinetic_energy", "p_th_ratio") or (
-            key.startswith("heat_") and key != "heat_moment" and (sides is None or key[5:] in sides))
-
-    # the heat content of a symmetric cavity is near zero: its relative change says nothing, and it is not watched
-    keys = [k for k in history if watched(k)] + (["heat_moment"] if "heat_moment" in history else [])
+    walls = [k for k in history if k.startswith("heat_") and k != "heat_moment" and (sides is None or k[5:] in sides)]
+    keys = ["kinetic_energy"] + walls + ["heat", "heat_moment"]
     means = {}
     for key in keys:
+        if key not in history:
+            continue
         v = np.asarray(history[key], dtype=float)
         if not np.isfinite(v[window_mask]).all():
             return None
         means[key] = (float(np.mean(v[first])), float(np.mean(v[second])), float(np.mean(v[window_mask])))
+    q = max((abs(means[k][2]) for k in walls if k in means), default=0.0)
     worst = 0.0
     for key, (m1, m2, mean) in means.items():
-        if key == "heat_moment":
-            walls = [abs(m[2]) for k, m in means.items() if k.startswith("heat_") and k != "heat_moment"]
-            if not walls:
-                continue
-            scale = max(walls)
-        elif key == "p_th_ratio":
-            scale = abs(1.0 - mean)
+        if key in ("heat", "heat_moment"):
+            if q == 0.0:
+                continue   # no wall heat to measure the heat content's change against
+            scale = q
         else:
             scale = abs(mean)
         worst = max(worst, abs(m2 - m1) / max(scale, 1e-300) / (0.5 * window))

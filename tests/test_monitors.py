@@ -45,13 +45,18 @@ def test_a_core_still_filling_with_heat_is_not_steady():
     assert steady(h, RUNC, ("left", "right")) < 1e-12
 
 
-def test_the_thermodynamic_pressure_is_watched_on_the_scale_of_its_departure():
-    """P falling by 4e-4 of itself per time unit at P = 0.93 (issue #9's early stops): 4e-4 / 0.07 of
-    its departure from 1, so not steady at a tolerance of 1e-3, though P on its own scale would be."""
+def test_a_heat_content_still_falling_is_not_steady_however_small_it_is():
+    """The heat content H = sum m T is watched against the wall heat, not its own size (near zero in a
+    symmetric cavity): falling by 0.006 per time unit against walls passing 2, the residual is 0.003
+    (the 5 % of the half-window spacing, as above), whether H sits near 0 or near 100. Where the rest
+    density follows temperature P = 1 + 2 epsilon H / M, so this is a gas still cooling."""
     h = _history(lambda t: np.full_like(t, 1.0), lambda t: np.full_like(t, 2.0), lambda t: np.zeros_like(t))
     t = np.asarray(h["t"])
-    h["p_th_ratio"] = list(0.93 * (1 - 4e-4 * (t - 7.5)))      # 0.93 at the middle of the window t = 5..10
-    assert steady(h, RUNC, ("left", "right")) == pytest.approx(0.93 * 4e-4 / 0.07, rel=0.06)
+    for offset in (0.0, 100.0):
+        h["heat"] = list(offset + 0.01 - 0.006 * t)
+        assert steady(h, RUNC, ("left", "right")) == pytest.approx(0.003, rel=0.06)
+    h["heat"] = list(np.full_like(t, 1e-6))
+    assert steady(h, RUNC, ("left", "right")) < 1e-12
 
 
 def test_a_watched_quantity_with_nan_in_the_window_gives_none():
