@@ -96,10 +96,12 @@ OPPOSITE = {"left": "right", "right": "left", "bottom": "top", "top": "bottom"}
 
 
 def heat_moment(sim) -> float | None:
-    """The heat's first moment between a hot and a cold wall, M = sum_a m_a T_a s_a, with s_a the
-    particle's distance from the hot wall over the wall-to-wall distance (0 at the hot wall, 1 at
-    the cold one); None unless two opposite walls are held at different fixed temperatures. Its
-    rate is the planes' mean heat flux less the cold wall's (:func:`.monitors.steady`)."""
+    """The heat's first moment about the mid-plane between a hot and a cold wall,
+    M = sum_a m_a T_a (s_a - 1/2), with s_a the particle's distance from the hot wall over the
+    wall-to-wall distance (0 at the hot wall, 1 at the cold one); None unless two opposite walls are
+    held at different fixed temperatures. Its rate is the planes' mean heat flux less the mean of
+    the two walls' (:func:`.monitors.steady`); taken about the mid-plane, a change of the heat
+    content spread evenly between the walls does not move it."""
     f = sim.fluid
     if f.T is None or sim.scene.get("case") != "cavity":
         return None
@@ -112,7 +114,7 @@ def heat_moment(sim) -> float | None:
         return None
     lx, ly = sim.layout.size
     s = {"left": f.x / lx, "right": 1.0 - f.x / lx, "bottom": f.y / ly, "top": 1.0 - f.y / ly}[hot]
-    return float(np.sum(f.m * f.T * s))
+    return float(np.sum(f.m * f.T * (s - 0.5)))
 
 
 def sample(sim, px, py, names) -> dict[str, np.ndarray]:

@@ -19,8 +19,9 @@ came, not only whether it tripped.
 
 Steady state (:func:`steady`): over the last ``run.steady_window`` time units
 the relative change of every monitored total (kinetic energy, the heat of
-each fixed-temperature wall side, and, relative to that heat, the heat
-content and its first moment between a hot and a cold wall), from the mean
+each fixed-temperature wall side, and, relative to that heat, the heat's
+first moment about the mid-plane between a hot and a cold wall and, where
+the rest density follows temperature, the heat content), from the mean
 of the window's first half to that of its second, per time unit, is below
 ``run.steady_tolerance``. One criterion for every scene.
 """
@@ -109,23 +110,27 @@ def steady(history: dict[str, list[float]], runc: dict, sides=None) -> float | N
     nothing.
 
     Two totals change relative to the wall heat Q (the largest mean |heat_SIDE|
-    of the watched sides), not to their own size, which may be near zero: the
-    heat content H = sum_a m_a T_a (``heat``), whose rate is the walls' net heat
-    (zero at a steady state; where the rest density follows temperature it
-    also fixes the thermodynamic pressure, P = 1 + 2 epsilon H / M exactly, so
-    a gas still cooling reads as unsteady: issue #9's runs at epsilon 0.6,
-    Ra 1e5, 100 per side stopped with P still falling by 4e-4 of itself per
-    time unit, and P moved by a further 0.3 % when run on), and the heat's first
-    moment between the walls, M = sum_a m_a T_a s_a (``heat_moment``, s the
-    distance from the hot wall over the wall-to-wall distance L;
-    :func:`.diagnostics.heat_moment`), whose rate is (1/L) integral q.n dV -
-    Q_cold, the mean over the planes between the walls of the heat each
-    carries less the cold wall's, so |dM/dt| / Q is the planes' mean relative
-    flux imbalance, zero at a steady state whatever the discretisation. The
-    moment catches a core that still gains heat on the hot side while the
-    walls and the kinetic energy have settled (issue #8: at Ra 1e6, 200 per
-    side, a chain run read steady with the mid-plane heat 2.8 % below the hot
-    wall's).
+    of the watched sides), not to their own size, which may be near zero.
+    The heat's first moment about the mid-plane between the walls,
+    M = sum_a m_a T_a (s_a - 1/2) (``heat_moment``, s the distance from the hot
+    wall over the wall-to-wall distance L; :func:`.diagnostics.heat_moment`),
+    whose rate is (1/L) integral q.n dV - (Q_hot + Q_cold) / 2, the mean over
+    the planes between the walls of the heat each carries less the mean of the
+    walls' (Q_cold the heat the cold wall takes out), so |dM/dt| / Q is the
+    planes' mean relative flux imbalance, zero at a steady state whatever the
+    discretisation: it catches a core that still gains heat on the hot side
+    while the walls and the kinetic energy have settled (issue #8: at Ra 1e6,
+    200 per side, a chain run read steady with the mid-plane heat 2.8 % below
+    the hot wall's). About the mid-plane, so that the heat content's own
+    wandering does not enter it: the walls' net heat over a 5-unit window
+    scatters by 0.1-0.8 % of Q at Ra 1e6, 100 per side (the full suite's record
+    of 2026-12-16), and the heat content with it. And, where the rest density
+    follows temperature, the heat content H = sum_a m_a T_a (``heat``), which
+    fixes the thermodynamic pressure, P = 1 + 2 epsilon H / M_total exactly,
+    and whose rate is the walls' net heat: so a gas still cooling reads as
+    unsteady (issue #9's runs at epsilon 0.6, Ra 1e5, 100 per side stopped with
+    P still falling by 4e-4 of itself per time unit, and P moved by a further
+    0.3 % when run on). Where P is a result, that scatter is part of it.
 
     A watched total with NaN in the window (a quantity first recorded after
     a resume from an older checkpoint, padded so) gives None: not yet known.
@@ -141,7 +146,7 @@ def steady(history: dict[str, list[float]], runc: dict, sides=None) -> float | N
         return None
     window_mask = first | second
     walls = [k for k in history if k.startswith("heat_") and k != "heat_moment" and (sides is None or k[5:] in sides)]
-    keys = ["kinetic_energy"] + walls + ["heat", "heat_moment"]
+    keys = ["kinetic_energy"] + walls + ["heat_moment"] + (["heat"] if "p_th_ratio" in history else [])
     means = {}
     for key in keys:
         if key not in history:

@@ -45,18 +45,20 @@ def test_a_core_still_filling_with_heat_is_not_steady():
     assert steady(h, RUNC, ("left", "right")) < 1e-12
 
 
-def test_a_heat_content_still_falling_is_not_steady_however_small_it_is():
-    """The heat content H = sum m T is watched against the wall heat, not its own size (near zero in a
-    symmetric cavity): falling by 0.006 per time unit against walls passing 2, the residual is 0.003
-    (the 5 % of the half-window spacing, as above), whether H sits near 0 or near 100. Where the rest
-    density follows temperature P = 1 + 2 epsilon H / M, so this is a gas still cooling."""
+def test_a_gas_still_cooling_is_not_steady_however_small_its_heat_content():
+    """Where the rest density follows temperature (p_th in the history) the heat content H = sum m T,
+    which fixes P = 1 + 2 epsilon H / M, is watched against the wall heat, not its own size: falling
+    by 0.006 per time unit against walls passing 2, the residual is 0.003 (the 5 % of the half-window
+    spacing, as above), whether H sits near 0 or near 100. Without p_th (a Boussinesq scene) the heat
+    content is not watched: its wandering with the walls' net heat is not a drift of the flow."""
     h = _history(lambda t: np.full_like(t, 1.0), lambda t: np.full_like(t, 2.0), lambda t: np.zeros_like(t))
     t = np.asarray(h["t"])
     for offset in (0.0, 100.0):
         h["heat"] = list(offset + 0.01 - 0.006 * t)
+        h.pop("p_th_ratio", None)
+        assert steady(h, RUNC, ("left", "right")) < 1e-12
+        h["p_th_ratio"] = list(1.0 + 1.2 * np.asarray(h["heat"]))
         assert steady(h, RUNC, ("left", "right")) == pytest.approx(0.003, rel=0.06)
-    h["heat"] = list(np.full_like(t, 1e-6))
-    assert steady(h, RUNC, ("left", "right")) < 1e-12
 
 
 def test_a_watched_quantity_with_nan_in_the_window_gives_none():
@@ -112,9 +114,9 @@ def test_a_conducting_cavity_stops_steady_with_its_heat_moment_settled():
     """The heat's first moment in a real run: the Ra = 10 cavity (close to pure conduction) at 12 per
     side, the stop at steady state on. The moment is recorded at every diagnostics time; the run stops
     steady before t_end; and the moment then is that of the conduction profile theta = 1/2 - x on the
-    particles, sum m (1/2 - x) x, within 0.3 % (measured 0.05 %: the particles' T departs from the
-    linear profile by at most 0.0027, and Ra = 10 convects 0.1 % of the heat, nu_hot 0.9988). That sum
-    is -1/12 less 1.9 %: the masses tile 1/1.0105 of the square at h = 1.3 dx, and the lattice's
+    particles, sum m (1/2 - x) (x - 1/2), within 0.3 % (the particles' T departs from the linear
+    profile by at most 0.0027, and Ra = 10 convects 0.1 % of the heat, nu_hot 0.9988). That sum is
+    -1/12 less about 2 %: the masses tile 1/1.0105 of the square at h = 1.3 dx, and the lattice's
     midpoint sum of the quadratic is off by dx^2 / 12."""
     from .conftest import run_case
 
@@ -123,13 +125,14 @@ def test_a_conducting_cavity_stops_steady_with_its_heat_moment_settled():
     h, f = result["history"], outcome.sim.fluid
     assert result["stopped_by"] == "steady_state" and result["t_end"] < 40, result["status"]
     assert len(h["heat_moment"]) == len(h["t"]) and np.isfinite(h["heat_moment"]).all()
-    assert h["heat_moment"][-1] == pytest.approx(float(np.sum(f.m * (0.5 - f.x) * f.x)), rel=0.003)
+    assert h["heat_moment"][-1] == pytest.approx(float(np.sum(f.m * (0.5 - f.x) * (f.x - 0.5))), rel=0.003)
 
 
 @pytest.mark.parametrize("hot, cold", [("left", "right"), ("right", "left"), ("bottom", "top"), ("top", "bottom")])
 def test_the_heat_moment_is_measured_from_the_hot_wall_whichever_side_it_is(hot, cold):
     """s runs from the hot wall (0) to the cold one (1) in every orientation: with T = 1/2 - s laid on
-    the particles the moment is sum m (1/2 - s) s; walls not opposite, or at one temperature, give None."""
+    the particles the moment is sum m (1/2 - s) (s - 1/2); a uniform T does not move it (the lattice is
+    symmetric about the mid-plane); walls at one temperature give None."""
     from sph_core import diagnostics
     from sph_core.simulation import Simulation
     from .conftest import scene
@@ -142,7 +145,9 @@ def test_the_heat_moment_is_measured_from_the_hot_wall_whichever_side_it_is(hot,
     f = sim.fluid
     s = {"left": f.x, "right": 1 - f.x, "bottom": f.y, "top": 1 - f.y}[hot]
     f.T[:] = 0.5 - s
-    assert diagnostics.heat_moment(sim) == pytest.approx(float(np.sum(f.m * (0.5 - s) * s)), rel=1e-12)
+    assert diagnostics.heat_moment(sim) == pytest.approx(float(np.sum(f.m * (0.5 - s) * (s - 0.5))), rel=1e-12)
+    f.T[:] = 0.3
+    assert abs(diagnostics.heat_moment(sim)) < 1e-12
     sim.scene["domain"][cold]["temperature"] = 0.5
     assert diagnostics.heat_moment(sim) is None
 
