@@ -106,7 +106,8 @@ def heat_moment(sim) -> float | None:
     if f.T is None or sim.scene.get("case") != "cavity":
         return None
     dom = sim.scene["domain"]
-    if len(monitors.fixed_sides(sim.scene)) < 2:
+    fixed = [s for s in SIDES if dom[s]["kind"] == "wall" and dom[s].get("thermal") == "fixed"]
+    if len(fixed) < 2:
         return None
     hot, cold = _hot_and_cold(sim.scene)
     if OPPOSITE[hot] != cold or dom[hot]["temperature"] == dom[cold]["temperature"]:
