@@ -273,3 +273,37 @@ def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
         if not speed <= 1e-3:
             break
     assert speed <= 1e-3, f"largest speed {speed:.3g} U_b at t = {sim.t:.3g}"
+
+
+@pytest.fixture(scope="module")
+def conduction_limit():
+    """The epsilon = 0.6 cavity at Ra = 10 with constant properties, 20 per side, to t = 10: the walls ramp
+    to their temperatures over 5 units, and p_th has settled within 0.05 % by t = 7 (measured at 16-40 per
+    side), so the 5-unit window of the metrics is the steady conduction state."""
+    from .conftest import run_case
+    result, _ = run_case("cavity_nonboussinesq", "resolution=20", "fluid.Ra=10", "fluid.properties='constant'",
+                         "run.t_end=10", threads=1)
+    assert result["status"] == "ok"
+    return result["metrics"]
+
+
+def test_the_conduction_limit_at_epsilon_06_has_the_exact_thermodynamic_pressure(conduction_limit):
+    """With constant k the steady conduction profile is linear, T* = 1 + 2 eps (1/2 - x), and the cavity's
+    fixed mass M = int p_th / (R T) dV = rho0 V gives p_th / p0 = 1 / <1/T*> = 2 eps / ln((1 + eps)/(1 - eps))
+    (0.865617 at eps = 0.6; the FiPy reference's test_reference.py checks the same limit). Within 0.3 %,
+    issue #9 must-show 2's p_th goal: a case with no boundary layer to resolve must meet it. Measured +0.17 %
+    at 20 per side (+0.30 % at 16, -0.01 % at 25, -0.07 % at 32, -0.14 % at 40)."""
+    exact = 2.0 * EPS / math.log((1.0 + EPS) / (1.0 - EPS))
+    assert abs(conduction_limit["p_th_ratio"] / exact - 1.0) <= 0.003
+
+
+@pytest.mark.xfail(strict=True, reason="nu_hot reads 1.0118 at 20 per side, 1.007-1.012 from 16 to 40 per side, "
+                   "not converging (the Boussinesq cavity's 0.9988). The metric divides by the lattice's volume "
+                   "fraction 1/1.0105 (h = 1.3 dx); the cold particles, packed closer under an h floored at the "
+                   "lattice h (h/s about 1.9), tile 1/1.001 of their space; the harmonic mean of the two across the "
+                   "gap accounts for about 0.26 % of the excess (from the kernel sums), the rest is not explained. "
+                   "The adiabatic walls also pass 0.45 % of the heat at 20 per side (0.26 % at 40), both outwards "
+                   "(the Boussinesq image walls' leaks cancel), so nu_cold is lower (energy imbalance 0.40 %)")
+def test_the_conduction_limit_at_epsilon_06_has_nu_1(conduction_limit):
+    """Issue #8 must-show 5's conduction limit, beyond Boussinesq: nu_hot within 0.5 % of 1."""
+    assert abs(conduction_limit["nu_hot"] - 1.0) <= 0.005
