@@ -278,8 +278,8 @@ def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
 @pytest.fixture(scope="module")
 def conduction_limit():
     """The epsilon = 0.6 cavity at Ra = 10 with constant properties, 20 per side, to t = 10: the walls ramp
-    to their temperatures over 5 units, and p_th has settled within 0.05 % by t = 7 (measured at 16-40 per
-    side), so the 5-unit window of the metrics is the steady conduction state."""
+    to their temperatures over 5 units, and p_th is within 0.06 % of its value at t = 12 from t = 6 on (measured
+    at 16-40 per side), so the 5-unit window of the metrics is the steady conduction state."""
     from .conftest import run_case
     result, _ = run_case("cavity_nonboussinesq", "resolution=20", "fluid.Ra=10", "fluid.properties='constant'",
                          "run.t_end=10", threads=1)
