@@ -300,8 +300,8 @@ def test_the_conduction_limit_at_epsilon_06_has_the_exact_thermodynamic_pressure
 @pytest.mark.xfail(strict=True, reason="nu_hot reads 1.0118 at 20 per side, 1.007-1.012 from 16 to 40 per side, "
                    "not converging (the Boussinesq cavity's 0.9988). The metric divides by the lattice's volume "
                    "fraction 1/1.0105 (h = 1.3 dx); the cold particles, packed closer under an h floored at the "
-                   "lattice h (h/s about 1.9), tile 1/1.001 of their space; the harmonic mean of the two across the "
-                   "gap accounts for about 0.26 % of the excess (from the kernel sums), the rest is not explained. "
+                   "lattice h (h/s up to 1.91), tile 1/1.0015 of their space; the harmonic mean of the lattice sums "
+                   "across the conduction profile accounts for 0.21 % of the excess, the rest is not explained. "
                    "The adiabatic walls also pass 0.45 % of the heat at 20 per side (0.26 % at 40), both outwards "
                    "(the Boussinesq image walls' leaks cancel), so nu_cold is lower (energy imbalance 0.40 %)")
 def test_the_conduction_limit_at_epsilon_06_has_nu_1(conduction_limit):
