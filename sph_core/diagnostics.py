@@ -14,13 +14,20 @@
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from sphv_common.schema import SIDES
 
 from . import monitors
 from .neighbours import NeighbourLists, sort_by_cell
-from .probe import mls_fit
+from .probe import mls_fit, mls_quadratic
+
+
+def _neighbour_factor(m) -> str:
+    """The dummy-heat pass gathers from the fluid: the fluid particle's factor is the neighbour's."""
+    return "s_lam_c[b]" if m.group(1) is None else f"s_lam_c[b, {m.group(1)}]"
 
 
 def terms(cfg):
@@ -28,17 +35,19 @@ def terms(cfg):
     from .assembly import Term
     if not (cfg.thermal and cfg.walls):
         return []
-    lam = "d_lam_c * " if cfg.renorm_conduction else ""
+    from .laplacian import pair_factor, pair_imports
+    lam = pair_factor(cfg, "lam_c")[1]
     pair = f"qwd = {lam}conduction_pair(d_vol, s_vol[b], d_k, s_k[b], d_T, s_T[b], r2, dwr, hab)\n"
     pair += "".join(f"{'if' if i == 0 else 'elif'} s_heat_side[b] == {i}:\n    q{i} += qwd\n" for i in range(len(SIDES)))
     finish = "".join(f"t_qwall[a, {i}] = q{i}\n" for i in range(len(SIDES)))
-    by_dummy = f"qd += {lam.replace('d_lam_c', 's_lam_c[b]')}conduction_pair(s_vol[b], d_vol, s_k[b], d_k, s_T[b], d_T, r2, dwr, hab)\n"
+    own = re.sub(r"d_lam_c(?:\[(\d)\])?", _neighbour_factor, lam)
+    by_dummy = f"qd += {own}conduction_pair(s_vol[b], d_vol, s_k[b], d_k, s_T[b], d_T, r2, dwr, hab)\n"
     return [Term("wall heat flux per side", "wall_heat", "Q_s = sum_a sum_(d in s) lambda_a q_ad",
                  acc={f"q{i}": "0.0" for i in range(len(SIDES))}, pair={"walls": pair}, finish=finish,
-                 imports={"sph_core.effects.conduction": "conduction_pair"}),
+                 imports={"sph_core.effects.conduction": "conduction_pair", **pair_imports(cfg)}),
             Term("heat per dummy", "dummy_heat", "q_d = sum_a lambda_a q_ad", acc={"qd": "0.0"},
                  pair={"fluid": by_dummy}, finish="t_qd[a] = qd\n",
-                 imports={"sph_core.effects.conduction": "conduction_pair"})]
+                 imports={"sph_core.effects.conduction": "conduction_pair", **pair_imports(cfg)})]
 
 
 def wall_heat(sim) -> dict[str, float]:
@@ -118,7 +127,10 @@ def heat_moment(sim) -> float | None:
 
 
 def sample(sim, px, py, names) -> dict[str, np.ndarray]:
-    """The fluid fields ``names`` at the points (px, py), by the linear MLS probe (NaN where no fluid is near)."""
+    """The fluid fields ``names`` at the points (px, py), by the MLS probe (NaN where no fluid is near):
+    the same fit as the wall condition's, linear, or quadratic with ``numerics.wall_image = "quadratic"``
+    (exact for quadratic fields; the linear fit smooths a profile by about f'' times the kernel's second
+    moment, and one-sidedly beside a wall, ``python -m verification.probe_bias``)."""
     f = sim.fluid
     px, py = np.asarray(px, dtype=float), np.asarray(py, dtype=float)
     order, start = sort_by_cell(px, py, sim.grid)
@@ -126,8 +138,15 @@ def sample(sim, px, py, names) -> dict[str, np.ndarray]:
     lists.build(sim.grid, 2.0 * sim.h_max(), (px[order], py[order], start, None), (f.x, f.y, sim.start, f.h), False)
     fields = np.stack([getattr(f, n) for n in names])
     out = np.empty((len(names), px.size))
-    mls_fit(px[order], py[order], lists.nbr, lists.cnt, f.x, f.y, f.h, fields,
-            np.full((len(names), px.size), np.nan), (sim.grid_params, sim.ipx, sim.ipy, sim.params.h), out)
+    fallback = np.full((len(names), px.size), np.nan)
+    geom = (sim.grid_params, sim.ipx, sim.ipy, sim.params.h)
+    if sim.scene["numerics"]["wall_image"] == "quadratic":
+        both = np.empty((2,) + out.shape)
+        mls_quadratic(px[order], py[order], np.zeros((px.size, 2)), (lists.nbr, lists.cnt), f.x, f.y, f.h, fields,
+                      fallback, geom, both)
+        out = both[0]
+    else:
+        mls_fit(px[order], py[order], lists.nbr, lists.cnt, f.x, f.y, f.h, fields, fallback, geom, out)
     values = np.empty_like(out)
     values[:, order] = out
     return dict(zip(names, values))

@@ -62,3 +62,108 @@ def mls_fit(px, py, nbr, cnt, x, y, hs, fields, fallback, geom, out):
                 fy[k] += wf * fields[k, f] * ry
         for k in range(nf):
             out[k, i] = mls_linear(m0, mx, my, mxx, mxy, myy, f0[k], fx[k], fy[k], fallback[k, i])
+
+
+@njit(inline="always", cache=True)
+def _eliminate(a, b):
+    """Solve a z = b in place (a: 6x6, b: 6 x nf, one column per field) by Gaussian elimination with
+    partial pivoting; False when a pivot falls below 1e-10 of the largest diagonal entry."""
+    n, nf = 6, b.shape[1]
+    big = 0.0
+    for i in range(n):
+        big = max(big, abs(a[i, i]))
+    if big == 0.0:
+        return False
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(a[r, c]) > abs(a[p, c]):
+                p = r
+        if abs(a[p, c]) < 1e-10 * big:
+            return False
+        if p != c:
+            for k in range(n):
+                a[c, k], a[p, k] = a[p, k], a[c, k]
+            for k in range(nf):
+                b[c, k], b[p, k] = b[p, k], b[c, k]
+        for r in range(c + 1, n):
+            f = a[r, c] / a[c, c]
+            for k in range(c, n):
+                a[r, k] -= f * a[c, k]
+            for k in range(nf):
+                b[r, k] -= f * b[c, k]
+    for c in range(n - 1, -1, -1):
+        for k in range(nf):
+            s = b[c, k]
+            for j in range(c + 1, n):
+                s -= a[c, j] * b[j, k]
+            b[c, k] = s / a[c, c]
+    return True
+
+
+CHUNK = 64
+"""Points per work chunk of :func:`mls_quadratic` (its scratch arrays are allocated once per chunk)."""
+
+
+@njit(parallel=True, cache=True, fastmath=FASTMATH)
+def mls_quadratic(px, py, normal, lists, x, y, hs, fields, fallback, geom, out):
+    """The weighted quadratic least-squares fit a + b . r + r^T C r / 2 of fluid fields about each
+    point (basis 1, X, Y, X^2/2, XY, Y^2/2 in r/h): ``out[0, k, i]`` = a, exact for quadratic fields
+    where the linear fit of :func:`mls_fit` is off by O(h^2 f''), and ``out[1, k, i]`` = n . C . n,
+    the second derivative along the unit vector ``normal[i]`` (0 where that is 0).
+
+    Where the 6x6 moment matrix is near singular (few neighbours, or all on one line) the point
+    takes the linear fit (:func:`.effects.walls.mls_linear`) and curvature 0. ``lists = (nbr, cnt)``,
+    the points' neighbour lists to the fluid; ``geom = (grid, ipx, ipy, h)`` and ``hs`` as for
+    :func:`mls_fit`. The wall condition reads it at the dummies' mirror points and the probe at its
+    sampling points (``numerics.wall_image = "quadratic"``, :mod:`.effects.walls`).
+    """
+    grid, ipx, ipy, h = geom
+    nbr, cnt = lists
+    nf = fields.shape[0]
+    inv_h = 1.0 / h
+    n = px.size
+    for chunk in prange((n + CHUNK - 1) // CHUNK):
+        m = np.empty((6, 6))
+        rhs = np.empty((6, nf))
+        first = np.empty((3, nf))
+        q = np.empty(6)
+        for i in range(chunk * CHUNK, min(n, (chunk + 1) * CHUNK)):
+            xi = px[i]
+            yi = py[i]
+            m[:, :] = 0.0
+            rhs[:, :] = 0.0
+            for j in range(cnt[i]):
+                f = nbr[i, j]
+                rx = (x[f] + grid[6] * np.rint((xi - x[f]) * ipx)) - xi
+                ry = (y[f] + grid[7] * np.rint((yi - y[f]) * ipy)) - yi
+                hf = h if hs is None else hs[f]
+                wf = w(rx * rx + ry * ry, hf)
+                X = rx * inv_h
+                Y = ry * inv_h
+                q[0] = 1.0
+                q[1] = X
+                q[2] = Y
+                q[3] = 0.5 * X * X
+                q[4] = X * Y
+                q[5] = 0.5 * Y * Y
+                for r in range(6):
+                    for c in range(r, 6):
+                        m[r, c] += wf * q[r] * q[c]
+                    for k in range(nf):
+                        rhs[r, k] += wf * q[r] * fields[k, f]
+            for r in range(6):
+                for c in range(r):
+                    m[r, c] = m[c, r]
+            m00, m01, m02, m11, m12, m22 = m[0, 0], m[0, 1], m[0, 2], m[1, 1], m[1, 2], m[2, 2]
+            first[:, :] = rhs[:3, :]
+            nx, ny = normal[i, 0], normal[i, 1]
+            if _eliminate(m, rhs):
+                for k in range(nf):
+                    out[0, k, i] = rhs[0, k]
+                    out[1, k, i] = (rhs[3, k] * nx * nx + 2.0 * rhs[4, k] * nx * ny + rhs[5, k] * ny * ny) * inv_h * inv_h
+            else:
+                for k in range(nf):
+                    out[0, k, i] = mls_linear(m00, m01, m02, m11, m12, m22, first[0, k], first[1, k], first[2, k],
+                                              fallback[k, i])
+                    out[1, k, i] = 0.0

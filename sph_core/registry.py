@@ -51,6 +51,7 @@ class Config:
     renorm_viscosity: bool
     renorm_conduction: bool
     per_particle_h: bool
+    tensor_laplacian: bool = False
     buoyant: bool = False
     initial: bool = False
     variable_density: bool = False
@@ -60,7 +61,7 @@ class Config:
     def of(cls, scene: dict, has_walls: bool) -> "Config":
         eff, num = set(scene["effects"]), scene["numerics"]
         moving = "pressure" in eff
-        renorm = num["laplacian"] == "renormalised"
+        renorm = num["laplacian"] in ("renormalised", "tensor")
         return cls(
             moving=moving, thermal="conduction" in eff, viscous="viscosity" in eff, walls=has_walls,
             body=bool(eff & {"body_force", "buoyancy_boussinesq", "buoyancy_nonboussinesq"}),
@@ -73,6 +74,7 @@ class Config:
             buoyant=bool(eff & {"buoyancy_boussinesq", "buoyancy_nonboussinesq"}),
             variable_density="buoyancy_nonboussinesq" in eff,
             variable_properties="variable_properties" in eff,
+            tensor_laplacian=renorm and num["laplacian"] == "tensor",
         )
 
 

@@ -40,13 +40,13 @@ from .effects.body_force import uniform_body_force
 from .effects.pressure import equation_of_state, equation_of_state_rest
 from .effects.properties import Properties
 from .effects.variable_density import RestState, pressure_work
-from .effects.walls import ghost_rules, thermal_condition
+from .effects.walls import ghost_rules, image_geometry, thermal_condition
 from .geometry import build_layout
 from .initial import buoyant_pressure, initial_pressure, initial_temperature, initial_velocity, masses_for_density
 from .kernel import SUPPORT, lattice_volume, w
 from .neighbours import CellGrid, NeighbourLists, inverse_periods, sort_by_cell, wrap_into_box
 from .parameters import derive
-from .probe import mls_fit
+from .probe import mls_fit, mls_quadratic
 from .registry import Config, initial_spec, laplacian_spec, pass_specs
 from .shifting import apply_shift
 from .state import Fluid, Walls
@@ -156,11 +156,13 @@ class Simulation:
             f.dT = np.zeros(n)
             if lay.wall_x.size:
                 f.qwall = np.zeros((n, len(SIDES)))
-        if num["laplacian"] == "renormalised":
+        if cfg.renorm_viscosity or cfg.renorm_conduction:
+            # a scalar factor per particle, or the tensor (c11, c12, c22) of numerics.laplacian = "tensor"
+            start = (lambda: np.tile([1.0, 0.0, 1.0], (n, 1))) if cfg.tensor_laplacian else (lambda: np.ones(n))
             if cfg.renorm_viscosity:
-                f.lam_v = np.ones(n)
+                f.lam_v = start()
             if cfg.renorm_conduction:
-                f.lam_c = np.ones(n)
+                f.lam_c = start()
         return f
 
     def _build_walls(self, lay, eff) -> Walls:
@@ -209,6 +211,10 @@ class Simulation:
         w.rank = np.empty(w.n, dtype=np.int64)
         w.rank[morder] = np.arange(w.n)
         self.mirror_points = (w.mx[morder], w.my[morder], mstart, None)
+        self.image_normal = None
+        if self.scene["numerics"]["wall_image"] == "quadratic":
+            nx, ny, w.image_s2 = image_geometry(w)
+            self.image_normal = np.ascontiguousarray(np.c_[nx[morder], ny[morder]])
         fit_fields, self.ghosts = ghost_rules(w, self.cfg, self.scene)
         self.fit_fields = list(fit_fields)
         self.ghost_fallback = np.array([fit_fields[k][morder] for k in self.fit_fields]).reshape(len(fit_fields), w.n)
@@ -391,14 +397,25 @@ class Simulation:
         fields = np.stack([getattr(f, name) for name in self.fit_fields])
         fit = np.empty((len(self.fit_fields), w.n))
         mx, my, _, _ = self.mirror_points
-        mls_fit(mx, my, self.mirror_nbrs.nbr, self.mirror_nbrs.cnt, f.x, f.y, f.h, fields, self.ghost_fallback,
-                (self.grid_params, self.ipx, self.ipy, self.params.h), fit)
+        geom = (self.grid_params, self.ipx, self.ipy, self.params.h)
+        nbrs = (self.mirror_nbrs.nbr, self.mirror_nbrs.cnt)
+        curv = None
+        if self.image_normal is None:
+            mls_fit(mx, my, *nbrs, f.x, f.y, f.h, fields, self.ghost_fallback, geom, fit)
+        else:
+            both = np.empty((2,) + fit.shape)
+            mls_quadratic(mx, my, self.image_normal, nbrs, f.x, f.y, f.h, fields, self.ghost_fallback, geom, both)
+            fit, curv = both
         ramp = self.wall_ramp()
         for name, src, offset, sign in self.ghosts:
             if name == "T" and ramp < 1.0:          # a fixed wall's held value part way up its ramp
                 theta_i = 2.0 * self.scene["initial"]["temperature"]
                 offset = np.where(sign < 0.0, theta_i + ramp * (offset - theta_i), offset)
-            getattr(w, name)[:] = offset + sign * fit[self.fit_fields.index(src), w.rank]
+            k = self.fit_fields.index(src)
+            value = offset + sign * fit[k, w.rank]
+            if curv is not None and src in ("u", "v"):    # the even part of the no-slip image
+                value += np.where(sign < 0.0, w.image_s2 * curv[k, w.rank], 0.0)
+            getattr(w, name)[:] = value
         if w.T_mirror is not None:
             w.T_mirror[:] = fit[self.fit_fields.index("T"), w.rank]
 
@@ -486,7 +503,11 @@ class Simulation:
             elif owner == "samples":
                 self.samples[field] = list(np.array(arr))
             else:
-                setattr(self.walls if owner == "walls" else self.fluid, field, np.array(arr))
+                target = self.walls if owner == "walls" else self.fluid
+                mine = getattr(target, field, None)
+                if isinstance(mine, np.ndarray) and mine.ndim != np.ndim(arr):
+                    continue        # a derived field of another form (a scalar Laplacian factor against a tensor)
+                setattr(target, field, np.array(arr))
         self.t, self.step_count = t, steps
         self._sort_fluid()
 

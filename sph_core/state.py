@@ -95,5 +95,6 @@ class Walls(_ParticleArrays):
     T_mirror: np.ndarray | None = None  # fluid theta at the dummy's mirror point (rest density)
     eta: np.ndarray | None = None      # dynamic viscosity (effect "variable_properties")
     rank: np.ndarray | None = None     # index of the dummy's mirror point in the cell-sorted mirror set
+    image_s2: np.ndarray | None = None  # squared wall distance of a dummy behind one wall, 0 in a corner
     heat_side: np.ndarray | None = None  # the side whose thermal condition the dummy carries (diagnostics)
     qd: np.ndarray | None = None       # diagnostics: heat the dummy passes into the fluid

@@ -162,11 +162,15 @@ NUMERICS_SECTION = {
     "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
     "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
     "background_pressure": Field("float", 0.0, "background pressure over rho0 c0^2", minimum=0.0, maximum=1.0),
-    "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian)",
-                       choices=("renormalised", "standard")),
+    "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian): a "
+                       "scalar factor exact for |r|^2, a tensor exact for every quadratic, or none",
+                       choices=("renormalised", "tensor", "standard")),
     "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
     "shifting_speed": Field("str", "reference", "velocity U of the shift amplitude 4 h U dt: fluid.U_ref, or the "
                             "flow's present peak speed max|u| (Sun et al. 2017's U_max)", choices=("reference", "peak")),
+    "wall_image": Field("str", "linear", "the fluid fit at each dummy's mirror point (sph_core.effects.walls): "
+                        "'linear' MLS and the odd no-slip image, or 'quadratic' MLS and the no-slip image's "
+                        "even part s^2 d2u/dn2 from the same fit", choices=("linear", "quadratic")),
     "pressure_gradient": Field("str", "conservative", "pressure-gradient form (sph_core.effects.pressure, "
                                "sph_core.gradient_correction)", choices=("conservative", "corrected")),
 }

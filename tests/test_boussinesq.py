@@ -98,10 +98,11 @@ def test_a_monitor_trips_on_purpose_and_keeps_the_last_good_checkpoint(tmp_path)
     assert 0 < meta["t"] <= result["t_end"]
 
 
-@pytest.mark.xfail(strict=True, reason="measured 1.25 % at 40 across (c0 = 10 U_b, peak-speed shifting; "
-                                       "3.97 % without shifting): goal not met yet")
 def test_vertical_slot_matches_the_exact_cubic_within_one_percent():
-    """Issue #8 must-show 5: v(x) = (x^3/6 - x^2/4 + x/12)/nu within 1 % of its peak at 40 across."""
+    """Issue #8 must-show 5: v(x) = (x^3/6 - x^2/4 + x/12)/nu within 1 % of its peak at 40 across, every
+    particle. Measured 0.46 % with the tensor Laplacian and the quadratic wall image (the scene's numerics);
+    1.25 % before them (the scalar factor's anisotropy, 0.8 % across the slot, and the odd no-slip image, 5 %
+    too fast on the first row), 0.71 % with the tensor alone."""
     result, _ = run_case("slot_boussinesq", threads=1)
     assert result["status"] == "ok"
     assert result["metrics"]["v_profile_rel_error"] <= 0.01

@@ -80,3 +80,26 @@ def test_the_heat_per_dummy_adds_up_to_the_heat_per_side():
     for side, q in per_side.items():
         mine = sim.walls.heat_side == SIDES.index(side)
         assert abs(qd[mine].sum() - q) <= 1e-12 * max(abs(v) for v in per_side.values()), side
+
+
+def test_with_the_quadratic_image_an_adiabatic_wall_passes_almost_no_heat():
+    """The leak above comes from the linear fit's O(h^2 T'') error at the mirror points, on the
+    one-sided neighbourhood next to the wall. With ``numerics.wall_image = "quadratic"`` it was
+    7e-5 of the hot wall's heat at 20 per side and 1e-5 at 40 (measured; third order): asked here,
+    below 1e-3 at 20 (a twentieth of the linear image's) and a fall by at least 4 on halving dx."""
+    leak = []
+    for res in (20, 40):
+        sim = Simulation(scene("conduction", f"resolution={res}",
+                               "effects=['conduction', 'fixed_temperature_walls', 'adiabatic_walls']",
+                               "domain.left.temperature=0.5", "domain.right.temperature=-0.5",
+                               "domain.bottom.thermal='adiabatic'", "domain.top.thermal='adiabatic'",
+                               "numerics.wall_image='quadratic'", "numerics.laplacian='tensor'"))
+        f = sim.fluid
+        f.T[:] = 0.5 - f.x + 0.2 * np.sin(3 * f.x) * np.cos(np.pi * f.y)
+        sim.evaluate()
+        q = diagnostics.wall_heat(sim)
+        rate = float(np.sum(f.m * f.dT))
+        assert abs(rate - sum(q.values())) <= 1e-12 * (abs(q["left"]) + abs(q["right"]))   # tensor: still conservative
+        leak.append(max(abs(q["bottom"]), abs(q["top"])) / abs(q["left"]))
+    assert leak[0] < 1e-3
+    assert leak[1] <= leak[0] / 4

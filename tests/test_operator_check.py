@@ -8,10 +8,12 @@ from sphv_common.scene import load_scene
 from verification import operator_check
 
 
-def test_on_the_start_lattice_both_operators_are_exact_for_every_field_to_second_order():
-    """The renormalised Laplacians reproduce x, y, x^2, y^2 and x y exactly on the lattice (to round-off),
-    in the core and in each wall band: the command's own pair sums match the solver's construction."""
-    res = operator_check.check(load_scene("cavity_boussinesq", ["resolution=20"]))
+@pytest.mark.parametrize("laplacian", ["renormalised", "tensor"])
+def test_on_the_start_lattice_both_operators_are_exact_for_every_field_to_second_order(laplacian):
+    """The renormalised Laplacians, scalar or tensor, reproduce x, y, x^2, y^2 and x y exactly on the
+    lattice (to round-off), in the core and in each wall band: the command's own pair sums match the
+    solver's construction."""
+    res = operator_check.check(load_scene("cavity_boussinesq", ["resolution=20", f"numerics.laplacian='{laplacian}'"]))
     assert set(res["operators"]) == {"viscosity", "conduction"}
     for per in res["operators"].values():
         assert set(per) == {"core", "left", "right", "bottom", "top"}

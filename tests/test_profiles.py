@@ -166,7 +166,7 @@ def test_the_report_draws_each_case_beside_its_reference(tmp_path):
 
 def test_the_probe_bias_command_returns_a_linear_profile_unchanged_and_smooths_a_curved_one():
     """``python -m verification.probe_bias`` lays a reference's profiles on a cavity's lattice and probes
-    them back with the solver's linear MLS probe. A linear profile comes back to round-off, beside the
+    them back with the solver's MLS probe, here the linear one (``numerics.wall_image = "linear"``). A linear profile comes back to round-off, beside the
     walls too (the fit reproduces linear fields on any arrangement). At a point the lattice surrounds
     symmetrically the first moments vanish and the fit is the kernel-weighted mean of its neighbours, so
     a sine's peak comes back as that mean, computed here from the kernel itself."""
@@ -178,11 +178,12 @@ def test_the_probe_bias_command_returns_a_linear_profile_unchanged_and_smooths_a
 
     u, v, T = _fields()
     line = _record(3.0 * PTS - 1.0, 2.0 - 5.0 * PTS, T)
-    got = probed(line, 20)
+    linear = ["numerics.wall_image='linear'"]
+    got = probed(line, 20, linear)
     assert np.max(np.abs(got["u_profile"] - (3.0 * PTS - 1.0))) < 1e-12
     assert np.max(np.abs(got["v_profile"] - (2.0 - 5.0 * PTS))) < 1e-12
 
-    curved = probed(_record(u, v, T), 20)
+    curved = probed(_record(u, v, T), 20, linear)
     peak = 25                                     # y = 1/4 on x = 1/2: between lattice rows and columns
     h = Simulation(load_scene(SCENE_DIR / "cavity_boussinesq.toml", ["resolution=20"])).params.h
     c = (np.arange(20) + 0.5) / 20
@@ -193,3 +194,17 @@ def test_the_probe_bias_command_returns_a_linear_profile_unchanged_and_smooths_a
     expected = np.sum(wt * laid) / np.sum(wt)
     assert curved["u_profile"][peak] == pytest.approx(expected, rel=1e-12)
     assert 0.0 < 1.0 - expected / 30.0 < 0.05    # the smoothing: 2.3 % at h = 1.3 / 20
+
+
+def test_the_quadratic_probe_returns_linear_profiles_and_a_curved_peak_nearly_unchanged():
+    """The cavity scene's own probe since 2026-12-21 is the quadratic fit: linear profiles come back to
+    round-off of its 6x6 solve (1.2e-10 measured), and the sine's peak between lattice rows within
+    0.2 % of its 30, where the linear fit's kernel mean is 2.3 % low (the test above)."""
+    from verification.probe_bias import probed
+
+    u, v, T = _fields()
+    got = probed(_record(3.0 * PTS - 1.0, 2.0 - 5.0 * PTS, T), 20)
+    assert np.max(np.abs(got["u_profile"] - (3.0 * PTS - 1.0))) < 1e-8
+    assert np.max(np.abs(got["v_profile"] - (2.0 - 5.0 * PTS))) < 1e-8
+    curved = probed(_record(u, v, T), 20)
+    assert abs(curved["u_profile"][25] / 30.0 - 1.0) < 0.002

@@ -131,3 +131,41 @@ def test_the_initial_lattice_with_its_wall_layers_is_a_fixed_point_of_the_shift(
     # an isolated row beside a wall reads |V0 sum grad W| ~ 1/h; round-off is 1e-16 of that
     h = sim.params.h
     assert gc.max() <= 1e-10 / h, f"largest |grad C| {gc.max():.2e} on the initial lattice"
+
+
+def test_the_quadratic_image_continues_a_curved_no_slip_profile_exactly():
+    """``numerics.wall_image = "quadratic"``: v = x + 3 x^2 vanishes on the left wall and curves away
+    from it. The odd image -v(x_m) misses the even part 3 x^2 (and takes v(x_m) from a linear fit,
+    off by O(h^2 v'')); the quadratic image 2 v_w - v(x_m) + s^2 d2v/dn2 continues it exactly into
+    every dummy behind that wall alone."""
+    def ghosts(image):
+        sim = Simulation(scene("cavity_boussinesq", "resolution=20", f"numerics.wall_image='{image}'"))
+        f, w = sim.fluid, sim.walls
+        f.u[:] = 0.0
+        f.v[:] = f.x + 3.0 * f.x ** 2
+        sim.wall_condition()
+        left = (np.array(SIDES)[w.side] == "left") & (w.y > 0) & (w.y < 1)
+        assert left.sum() > 0
+        return np.max(np.abs(w.v[left] - (w.x[left] + 3.0 * w.x[left] ** 2)))
+    assert ghosts("quadratic") < 1e-10
+    assert ghosts("linear") > 1e-3
+
+
+def test_the_quadratic_image_keeps_the_temperature_rules():
+    """With the quadratic image a fixed wall's dummy still takes 2 T_w - T(x_m) and an adiabatic one
+    T(x_m), now with T(x_m) exact for quadratic fields: T = 0.3 + 0.7 x + 0.4 x^2 - 0.2 x y."""
+    sim = Simulation(scene("conduction", "resolution=20",
+                           "effects=['conduction', 'fixed_temperature_walls', 'adiabatic_walls']",
+                           "domain.bottom.thermal='adiabatic'", "domain.top.thermal='adiabatic'",
+                           "numerics.wall_image='quadratic'"))
+    f, w = sim.fluid, sim.walls
+
+    def field(x, y):
+        return 0.3 + 0.7 * x + 0.4 * x * x - 0.2 * x * y
+    f.T[:] = field(f.x, f.y)
+    sim.wall_condition()
+    side = np.array(SIDES)[w.side]
+    adiabatic = np.isin(side, ("bottom", "top")) & (w.x > 0) & (w.x < 1)
+    fixed = np.isin(side, ("left", "right")) & (w.y > 0) & (w.y < 1)
+    assert np.max(np.abs(w.T[adiabatic] - field(w.mx[adiabatic], w.my[adiabatic]))) < 1e-10
+    assert np.max(np.abs(w.T[fixed] + field(w.mx[fixed], w.my[fixed]))) < 1e-10       # held at 0

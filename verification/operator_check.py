@@ -37,6 +37,7 @@ from numba import njit
 from sph_core.effects.conduction import conduction_pair
 from sph_core.effects.viscosity import viscous_pair
 from sph_core.kernel import SUPPORT, dw_over_r
+from sph_core.laplacian import tensor_weight
 from sphv_common.errors import SceneError
 from sphv_common.schema import SIDES
 
@@ -50,11 +51,38 @@ FIELDS = {          # name: (f(x, y), its Laplacian), x and y over L about the c
 
 
 @njit(cache=True)
-def _viscous(a, b, r2, h, vol, lam, eta, fld, out):
-    """out_a += sum_b lam_ab (V_a^2 + V_b^2) eta (f_a - f_b) (dW/dr)/r, the viscosity effect's pair sum."""
+def _scalar_weights(a, b, lam):
+    """The pair factor (lambda_a + lambda_b) / 2 of the scalar renormalisation."""
+    out = np.empty(a.size)
+    for i in range(a.size):
+        out[i] = 0.5 * (lam[a[i]] + lam[b[i]])
+    return out
+
+
+@njit(cache=True)
+def _tensor_weights(a, b, rx, ry, r2, lam):
+    """The pair factor (phi_a + phi_b) / 2 of ``numerics.laplacian = "tensor"`` (sph_core.laplacian)."""
+    out = np.empty(a.size)
     for i in range(a.size):
         p, q = a[i], b[i]
-        s = 0.5 * (lam[p] + lam[q]) * viscous_pair(vol[p] * vol[p], vol[q] * vol[q], eta, dw_over_r(r2[i], h))
+        out[i] = tensor_weight(0.5 * (lam[p, 0] + lam[q, 0]), 0.5 * (lam[p, 1] + lam[q, 1]),
+                               0.5 * (lam[p, 2] + lam[q, 2]), rx[i], ry[i], r2[i])
+    return out
+
+
+def _weights(a, b, rx, ry, r2, lam):
+    if lam is None:
+        return np.ones(a.size)
+    return _tensor_weights(a, b, rx, ry, r2, lam) if lam.ndim == 2 else _scalar_weights(a, b, lam)
+
+
+@njit(cache=True)
+def _viscous(a, b, r2, h, vol, lam, eta, fld, out):
+    """out_a += sum_b lam_ab (V_a^2 + V_b^2) eta (f_a - f_b) (dW/dr)/r, the viscosity effect's pair sum
+    (``lam``: the pair factors of :func:`_weights`)."""
+    for i in range(a.size):
+        p, q = a[i], b[i]
+        s = lam[i] * viscous_pair(vol[p] * vol[p], vol[q] * vol[q], eta, dw_over_r(r2[i], h))
         d = s * (fld[p] - fld[q])
         out[p] += d
         out[q] -= d
@@ -65,7 +93,7 @@ def _conductive(a, b, r2, h, vol, lam, k, fld, out):
     """out_a += sum_b lam_ab conduction_pair(...), the conduction effect's pair sum (m_a c_p dT_a/dt)."""
     for i in range(a.size):
         p, q = a[i], b[i]
-        d = 0.5 * (lam[p] + lam[q]) * conduction_pair(vol[p], vol[q], k, k, fld[p], fld[q], r2[i],
+        d = lam[i] * conduction_pair(vol[p], vol[q], k, k, fld[p], fld[q], r2[i],
                                                       dw_over_r(r2[i], h), h)
         out[p] += d
         out[q] -= d
@@ -116,15 +144,15 @@ def check(scene: dict, run_dir: str | Path | None = None, band: float = 0.1) -> 
     L = max(lx, ly)
     pairs = cKDTree(np.c_[f.x, f.y]).query_pairs(SUPPORT * P.h, output_type="ndarray")
     a, b = pairs[:, 0].astype(np.int64), pairs[:, 1].astype(np.int64)
-    r2 = (f.x[a] - f.x[b]) ** 2 + (f.y[a] - f.y[b]) ** 2
+    rx, ry = f.x[a] - f.x[b], f.y[a] - f.y[b]
+    r2 = rx * rx + ry * ry
     xs, ys = (f.x - 0.5 * lx) / L, (f.y - 0.5 * ly) / L
     ops = {}
-    ones = np.ones(f.x.size)
     if cfg.viscous:
-        lam_v = f.lam_v if f.lam_v is not None else ones
+        lam_v = _weights(a, b, rx, ry, r2, f.lam_v)
         ops["viscosity"] = (lambda fld, out: _viscous(a, b, r2, P.h, f.vol, lam_v, P.eta, fld, out), P.nu)
     if cfg.thermal:
-        lam_c = f.lam_c if f.lam_c is not None else ones
+        lam_c = _weights(a, b, rx, ry, r2, f.lam_c)
         ops["conduction"] = (lambda fld, out: _conductive(a, b, r2, P.h, f.vol, lam_c, P.k, fld, out), P.kappa)
     regions = _regions(sim, band)
     result = {}

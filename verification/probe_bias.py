@@ -30,9 +30,10 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 
 
-def probed(reference: dict, resolution: int) -> dict[str, np.ndarray]:
+def probed(reference: dict, resolution: int, overrides=()) -> dict[str, np.ndarray]:
     """The reference record's u(y) and v(x) profiles laid on the lattice of a cavity at rest with
-    ``resolution`` particles per side and sampled back by the SPH probe at the profile points."""
+    ``resolution`` particles per side and sampled back by the SPH probe at the profile points (the
+    scene's own probe, quadratic since 2026-12-21; ``overrides`` as ``--set``)."""
     from scipy.interpolate import CubicSpline
 
     from sph_core.diagnostics import sample
@@ -41,7 +42,7 @@ def probed(reference: dict, resolution: int) -> dict[str, np.ndarray]:
 
     m = reference["metrics"]
     pts = np.asarray(m["profile_points"], dtype=float)
-    scene = load_scene("cavity_boussinesq", [f"resolution={resolution}"])
+    scene = load_scene("cavity_boussinesq", [f"resolution={resolution}", *overrides])
     lx, ly = scene["domain"]["size"]
     sim = Simulation(scene)
     f = sim.fluid

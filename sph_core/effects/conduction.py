@@ -28,9 +28,10 @@ def terms(cfg):
     from ..assembly import Term
     if not cfg.thermal:
         return []
-    lam_f, lam_w = ("0.5 * (d_lam_c + s_lam_c[b]) * ", "d_lam_c * ") if cfg.renorm_conduction else ("", "")
+    from ..laplacian import pair_factor, pair_imports
+    lam_f, lam_w = pair_factor(cfg, "lam_c")
     pair = "pq += {lam}conduction_pair(d_vol, s_vol[b], d_k, s_k[b], d_T, s_T[b], r2, dwr, hab)"
     return [Term("conduction", "rates", "Cleary & Monaghan (1999) heat flux", acc={"q": "0.0"},
                  pair={"fluid": pair.format(lam=lam_f), "walls": pair.format(lam=lam_w)},
-                 imports={"sph_core.effects.conduction": "conduction_pair"}),
+                 imports={"sph_core.effects.conduction": "conduction_pair", **pair_imports(cfg)}),
             Term("energy rate", "rates", "dT_a/dt = (m_a c_p dT_a/dt) / m_a", finish="t_dT[a] = q / d_m", order=2)]

@@ -34,7 +34,8 @@ def terms(cfg):
     from ..assembly import Term
     if not cfg.viscous:
         return []
-    lam_f, lam_w = ("0.5 * (d_lam_v + s_lam_v[b]) * ", "d_lam_v * ") if cfg.renorm_viscosity else ("", "")
+    from ..laplacian import pair_factor, pair_imports
+    lam_f, lam_w = pair_factor(cfg, "lam_v")
     eta = "harmonic_mean(d_eta, s_eta[b])" if cfg.variable_properties else "prm_eta"
     pair = """
 sv = {lam}viscous_pair(d_vol * d_vol, s_vol[b] * s_vol[b], {eta}, dwr)
@@ -43,4 +44,4 @@ pfy += sv * (d_v - s_v[b])
 """
     return [Term("viscosity", "rates", "sum_b (V_a^2 + V_b^2) eta (v_a - v_b) (dW/dr)/r", acc={"fx": "0.0", "fy": "0.0"},
                  pair={"fluid": pair.format(lam=lam_f, eta=eta), "walls": pair.format(lam=lam_w, eta=eta)},
-                 imports={"sph_core.effects.viscosity": "viscous_pair, harmonic_mean"})]
+                 imports={"sph_core.effects.viscosity": "viscous_pair, harmonic_mean", **pair_imports(cfg)})]

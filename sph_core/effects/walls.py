@@ -17,8 +17,10 @@ point x_m, where the fluid value is interpolated by a linear moving-least-
 squares fit (the "fixed ghost particles" of Marrone et al. 2011, CMAME 200,
 1526, sec. 4): unlike the Shepard average of Adami et al., which samples the
 fluid about a kernel radius inside and so misplaces the wall by O(h), the
-linear fit is exact for linear fields and keeps the wall condition second
-order. The no-slip ghost velocity enters the viscous term, the dummy pressure
+linear fit is exact for linear fields. With ``numerics.wall_image =
+"quadratic"`` (the natural-convection scenes) the fit is quadratic and the
+no-slip image gains its even part, v_d = 2 v_wall - v(x_m) + s^2 d^2v/dn^2
+(:func:`image_geometry`). The no-slip ghost velocity enters the viscous term, the dummy pressure
 the pressure term, and the continuity equation sees a ghost velocity of its
 own (:func:`ghost_rules`). An adiabatic wall is a mirror plane of the
 temperature field: its dummies carry the fluid's conductivity and the
@@ -116,6 +118,40 @@ def thermal_condition(x, y, side, scene):
     held = np.array([temp[o] if u else temp[s] for s, o, u in zip(own, other, use_other)])
     carried = np.array([SIDES.index(o) if u else SIDES.index(s) for s, o, u in zip(own, other, use_other)])
     return fixed | other_fixed, held, carried
+
+
+def image_geometry(walls):
+    """(nx, ny, s^2) per dummy for the quadratic image (``numerics.wall_image = "quadratic"``).
+
+    A dummy behind one wall, at distance s from it, has its mirror point at distance s on the fluid
+    side along the wall normal n; a field f with the wall value f_w is continued by Taylor's theorem
+    about the wall point,
+
+        f(x_d) = 2 f_w - f(x_m) + s^2 d^2f/dn^2 + O(s^4 d^4f/dn^4),
+
+    the odd image 2 f_w - f(x_m) of Marrone et al. (2011) being the first two terms only. The odd
+    image forces d^2f/dn^2 = 0 on the wall; for the velocity at a no-slip wall that is wrong
+    wherever the wall's momentum balance nu d^2u_t/dn^2 = dp/dt / rho - b_t is not zero (a heated
+    wall's buoyancy), so the viscous term of the first rows sees a kink and the near-wall flow
+    carries an O(h) error (the vertical slot at 40 across: v 5 % too fast on the first row). The
+    fluid values f(x_m) and d^2f/dn^2 come from one quadratic MLS fit at the mirror point
+    (:func:`..probe.mls_quadratic`), whose value is exact for quadratic fields: the linear fit's
+    is off by O(h^2 f'') on the one-sided neighbourhood next to a wall, which is what let an
+    adiabatic wall pass heat at first order (``tests/test_diagnostics.py``). The temperature
+    keeps the odd image on a fixed-temperature wall and the even one on an adiabatic wall: on a
+    wall held at T_w, at rest, with a constant conductivity, k d^2T/dn^2 = rho c_p u . grad T -
+    k d^2T/dt^2 = 0, so the odd image is already exact to O(s^4), and adding the fitted curvature
+    (which is that of the mirror point, not the wall's) would only add error. A corner dummy
+    (behind two walls) gets n = 0 and keeps the odd image, with the quadratic fit's value.
+    """
+    import numpy as np
+    dx, dy = walls.mx - walls.x, walls.my - walls.y
+    single = (dx == 0.0) ^ (dy == 0.0)
+    d = np.hypot(dx, dy)
+    safe = np.where(single, d, 1.0)
+    nx = np.where(single, dx / safe, 0.0)
+    ny = np.where(single, dy / safe, 0.0)
+    return nx, ny, np.where(single, 0.25 * d * d, 0.0)
 
 
 def ghost_rules(walls, cfg, scene):
