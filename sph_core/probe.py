@@ -64,10 +64,20 @@ def mls_fit(px, py, nbr, cnt, x, y, hs, fields, fallback, geom, out):
             out[k, i] = mls_linear(m0, mx, my, mxx, mxy, myy, f0[k], fx[k], fy[k], fallback[k, i])
 
 
+PIVOT_MIN = 1e-4
+"""The quadratic fit is taken only where every pivot of its moment matrix is at least this fraction of
+the largest diagonal entry. On the lattice at h = 1.3 dx the smallest pivot ratio is 3e-2 in the
+interior, 2e-3 at the first fluid row (the mirror points of the first dummy layer) and 3e-4 at dx/4
+from a wall, but 2.5e-6 at a point on the wall itself, where the third row of fluid sits at q = 1.92
+with a weight 1e-6 of the first's and the curvature across the wall rests on two rows: there the fit
+extrapolated the time-averaged u(y) of the Ra 1e5 cavity at 50 per side to 23 kappa/L at the wall
+(its neighbour 0.01 inside read -6.1). Below the bound the linear fit is taken."""
+
+
 @njit(inline="always", cache=True)
 def _eliminate(a, b):
     """Solve a z = b in place (a: 6x6, b: 6 x nf, one column per field) by Gaussian elimination with
-    partial pivoting; False when a pivot falls below 1e-10 of the largest diagonal entry."""
+    partial pivoting; False when a pivot falls below ``PIVOT_MIN`` of the largest diagonal entry."""
     n, nf = 6, b.shape[1]
     big = 0.0
     for i in range(n):
@@ -79,7 +89,7 @@ def _eliminate(a, b):
         for r in range(c + 1, n):
             if abs(a[r, c]) > abs(a[p, c]):
                 p = r
-        if abs(a[p, c]) < 1e-10 * big:
+        if abs(a[p, c]) < PIVOT_MIN * big:
             return False
         if p != c:
             for k in range(n):
