@@ -26,8 +26,11 @@ def _cavity(*overrides):
     return run_case("cavity_boussinesq", "resolution=20", "fluid.Ra=1e3", "run.t_end=15", *overrides, threads=1)
 
 
-@pytest.mark.xfail(strict=True, reason="measured max|u| = 2.3e-3 U_b with the scenes' peak-speed Fickian shifting "
-                                       "(2.7e-4 without it): the shift feeds on the noise it moves; goal not met yet")
+@pytest.mark.xfail(strict=True, reason="measured max|u| = 1.4e-2 U_b with the scenes' numerics of 2026-12-21 (peak-speed "
+                                       "Fickian shifting, tensor Laplacian, quadratic wall image), beside the adiabatic "
+                                       "side walls at mid-height; 4.4e-3 with the linear image, 3.2e-4 without shifting, "
+                                       "2.3e-3 with the scalar Laplacian and linear image before: the shift feeds on the "
+                                       "noise it moves, and the quadratic image's curvature amplifies it; goal not met")
 def test_stably_stratified_cavity_stays_at_rest():
     """T rising with height between a cold bottom and a hot top, adiabatic sides: buoyancy is balanced
     by the pressure, and after 20 buoyant time units max|u| <= 1e-3 U_b (issue #8 must-show 5)."""
@@ -42,8 +45,9 @@ def test_stably_stratified_cavity_stays_at_rest():
 
 
 @pytest.mark.xfail(strict=True, reason="measured: at Ra 1e6 the peak-speed shift makes the resting stratification "
-                                       "unstable: rms speed 7.7e-4 U_b at t = 1, 1.0e-2 at t = 5, density monitor "
-                                       "at t = 9.32 (2 %); without shifting it decays to 3.2e-4 U_b by t = 20")
+                                       "unstable: the density monitor stops it at t = 16.37 (2 %) with the scenes' "
+                                       "numerics of 2026-12-21, at t = 9.32 before them (rms speed 7.7e-4 U_b at t = 1, "
+                                       "1.0e-2 at t = 5); without shifting it decayed to 3.2e-4 U_b by t = 20")
 def test_a_stably_stratified_cavity_at_ra_1e6_stays_at_rest():
     """The stratified cavity of the test above at Ra 1e6 (viscosity and diffusivity ten times smaller),
     50 per side, a case no issue names: the core of the convecting cavity at Ra 1e6 is such a
