@@ -491,3 +491,18 @@ metrics = ["l2_rel_error"]
     assert {g["name"].split("/")[0] for g in summary["gates"]} == {"sph.conduction"}
     proc = _sphv("verify", "--suite", str(path), "--recompute-stale", "--no-compute", env=env)
     assert proc.returncode == 2 and "--recompute-stale" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_a_value_gate_reads_only_its_own_level_so_a_pending_finer_level_does_not_hold_it_up():
+    """A case at 25/50/100/200 whose 200 is not computed: a value gate at 100 is judged from the run at 100;
+    a study gate (Richardson over every level) and an ``at = "finest"`` gate stay pending on the 200."""
+    from types import SimpleNamespace as NS
+
+    from verification.gates import _runs_read
+    rs = [NS(level=lv, source="record" if lv < 200 else "pending") for lv in (25, 50, 100, 200)]
+    at100 = _runs_read(NS(of="value", at=100), rs)
+    assert [r.level for r in at100] == [100]
+    assert [r.level for r in _runs_read(NS(of="profile", at=100), rs)] == [100]
+    assert [r.level for r in _runs_read(NS(of="value", at="finest"), rs)] == [200]
+    assert _runs_read(NS(of="richardson", at=None), rs) == rs
+    assert _runs_read(NS(of="value", at="all"), rs) == rs

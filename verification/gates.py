@@ -174,8 +174,19 @@ def _tolerance_text(gate):
     return " and ".join(parts)
 
 
+def _runs_read(gate, rs) -> list:
+    """The case's runs a gate reads: a value or profile gate at one level (or the finest) reads that run
+    alone, so a pending run at another level does not hold it up; a study gate (or ``at = "all"``) reads
+    them all."""
+    if gate.of in ("value", "profile") and gate.at != "all" and rs:
+        if gate.at == "finest":
+            return rs[-1:]
+        return [r for r in rs if r.level == gate.at] or rs
+    return rs
+
+
 def evaluate_gate(gate, case, runs) -> dict:
-    rs = case_runs(runs, case.id)
+    rs = _runs_read(gate, case_runs(runs, case.id))
     out = {"name": gate.name, "case": case.id, "solver": case.solver, "metric": gate.metric, "of": gate.of,
            "at": gate.at, "value": None, "reference": None, "reference_source": None, "error": None,
            "tolerance": _tolerance_text(gate), "rel_tolerance": gate.tolerance, "min": gate.min,
