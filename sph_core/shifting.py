@@ -54,7 +54,15 @@ on to t = 15.3 before the monitor stops it (the cold wall's first row is
 still the weak point), and at Ra 1e4 p_th_ratio at epsilon 0.6 moved from
 +0.31 % to +0.21 % of the FiPy reference's (README).
 R and n are Monaghan's (2000) tensile-correction constants that Sun et al. use;
-the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out.
+the factor 4 h U dt is Sun et al.'s CFL Ma (2h)^2 written out. The 4 is
+``numerics.shifting_factor`` (A), so that its sensitivity can be measured; it is
+not a constant to fit. Measured in the Boussinesq cavity at Ra 1e3, 50 per side
+(the shipped numerics otherwise; the full suite's ``shift_factor`` cases):
+u_max 3.098 / 3.605 / 3.691 / 3.651 and v_max 3.108 / 3.672 / 3.744 / 3.768 at
+A = 0 / 2 / 4 / 8, against de Vahl Davis' 3.649 and 3.697: without the shift the
+disordered particles leave the flow 15 % slow, and from A = 2 to 8 the
+velocities move by 1 to 2.5 %, the size of the excess the cavity shows at 100
+per side (README).
 """
 from __future__ import annotations
 

@@ -448,7 +448,7 @@ class Simulation:
             speed = float(np.sqrt(np.max(f.u * f.u + f.v * f.v)))
         else:
             speed = self.scene["fluid"]["U_ref"]
-        apply_shift(4.0 * P.h * speed * dt, P.h, f)
+        apply_shift(self.scene["numerics"]["shifting_factor"] * P.h * speed * dt, P.h, f)
         self.wrap_periodic()
 
     def wrap_periodic(self) -> None:

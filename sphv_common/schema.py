@@ -166,8 +166,10 @@ NUMERICS_SECTION = {
                        "scalar factor exact for |r|^2, a tensor exact for every quadratic, or none",
                        choices=("renormalised", "tensor", "standard")),
     "shifting": Field("str", "none", "particle shifting (sph_core.shifting)", choices=("none", "fickian")),
-    "shifting_speed": Field("str", "reference", "velocity U of the shift amplitude 4 h U dt: fluid.U_ref, or the "
+    "shifting_speed": Field("str", "reference", "velocity U of the shift amplitude A h U dt: fluid.U_ref, or the "
                             "flow's present peak speed max|u| (Sun et al. 2017's U_max)", choices=("reference", "peak")),
+    "shifting_factor": Field("float", 4.0, "the factor A of the shift amplitude A h U dt (sph_core.shifting; "
+                             "Sun et al. 2017 take 4); for sensitivity studies, not for tuning", minimum=0.0),
     "wall_image": Field("str", "linear", "the fluid fit at each dummy's mirror point (sph_core.effects.walls): "
                         "'linear' MLS and the odd no-slip image, or 'quadratic' MLS and the no-slip image's "
                         "even part s^2 d2u/dn2 from the same fit", choices=("linear", "quadratic")),

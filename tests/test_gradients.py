@@ -120,3 +120,28 @@ def test_the_shift_moves_heat_with_its_particles():
     sim.shift(stable_dt(sim))
     assert not np.array_equal(f.x, x) and not np.array_equal(f.u, u), "the shift did nothing"
     assert np.array_equal(f.T, T)
+
+
+def test_the_shift_amplitude_scales_with_numerics_shifting_factor():
+    """``numerics.shifting_factor`` A is the factor of dr = -A h U dt grad C (sph_core.shifting): from one
+    state, A = 2 moves every particle half as far as the shipped A = 4 (below the 0.1 h cap), and A = 0
+    leaves positions and velocities as they were."""
+    from sph_core.integrator import kick_drift_kick
+    from sph_core.timestep import stable_dt
+    sim = Simulation(scene("cavity_boussinesq", "resolution=16", "fluid.Ra=1e4"))
+    assert sim.scene["numerics"]["shifting_factor"] == 4.0
+    for _ in range(100):
+        kick_drift_kick(sim, stable_dt(sim))
+    f, dt = sim.fluid, stable_dt(sim)
+    start, t, steps = sim.checkpoint_arrays(), sim.t, sim.step_count
+    moves = {}
+    for a in (4.0, 2.0, 0.0):
+        sim.restore({k: v.copy() for k, v in start.items()}, t, steps)
+        sim.scene["numerics"]["shifting_factor"] = a
+        x, y, u = f.x.copy(), f.y.copy(), f.u.copy()
+        sim.shift(dt)
+        moves[a] = (np.hypot(f.x - x, f.y - y), np.array_equal(f.u, u))
+    full, half, none = moves[4.0][0], moves[2.0][0], moves[0.0][0]
+    assert full.max() > 0.0 and full.max() < 0.1 * sim.params.h        # below the cap, so the scaling is exact
+    np.testing.assert_allclose(half, 0.5 * full, rtol=0, atol=1e-15)   # round-off of x + dx - x, x of order 1
+    assert not none.any() and moves[0.0][1]

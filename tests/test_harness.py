@@ -410,6 +410,19 @@ def test_a_cadence_the_sph_steps_land_on_enters_the_run_key_only_when_set():
         fv.scene_hash(plain)
 
 
+def test_a_key_that_exposes_a_fixed_constant_enters_the_run_key_only_off_its_default():
+    """``numerics.shifting_factor`` made the shift's factor 4 a scene key: at 4 the scene hashes as before
+    the key existed (the runs made with 4 keep their records), at any other value it is another run."""
+    from sphv_common.scene import load_scene
+    from verification.solvers import get
+    base = ["fluid.Ra=1e4", "resolution=12"]
+    sph = get("sph")
+    plain = load_scene("cavity_boussinesq", base)
+    assert plain["numerics"]["shifting_factor"] == 4.0 and "shifting_factor" not in sph.relevant(plain)["numerics"]
+    assert sph.scene_hash(load_scene("cavity_boussinesq", base + ["numerics.shifting_factor=4"])) == sph.scene_hash(plain)
+    assert sph.scene_hash(load_scene("cavity_boussinesq", base + ["numerics.shifting_factor=2"])) != sph.scene_hash(plain)
+
+
 def test_the_probe_scatter_command_averages_the_subsets_it_names(capsys):
     """``python -m verification.probe_scatter`` (the measurement behind the Boussinesq cases' probe
     cadence, README) at 12 per side: the last 2 units hold 5 samples at the 0.5 cadence and 41 at 0.05, the

@@ -59,6 +59,10 @@ class Solver:
     """Dotted keys that decide the numbers only when set: the SPH runner's steps land on its output and
     checkpoint times (``sph_core.runner``), so a cadence changes the trajectory, and a cadence of 0
     (none, the default) is left out of the hash, as it was before these keys counted."""
+    ignores_at_default: tuple[tuple[str, object], ...] = ()
+    """(dotted key, default) pairs left out of the hash while they hold that default: a key added to
+    expose a constant the code had fixed (``numerics.shifting_factor``, 4) leaves the records of the
+    runs made with that constant linked to their scenes."""
     warm_start: bool = False             # can start from another run's final state (``start``)
 
     def relevant(self, scene: dict) -> dict:
@@ -68,6 +72,11 @@ class Solver:
             section, _, key = dotted.partition(".")
             sec = part.get(section)
             if isinstance(sec, dict) and key in sec and (dotted in self.ignores or not sec[key]):
+                part[section] = {k: v for k, v in sec.items() if k != key}
+        for dotted, default in self.ignores_at_default:
+            section, _, key = dotted.partition(".")
+            sec = part.get(section)
+            if isinstance(sec, dict) and key in sec and sec[key] == default:
                 part[section] = {k: v for k, v in sec.items() if k != key}
         return part
 
@@ -102,7 +111,8 @@ SOLVERS = {
     "sph": Solver("sph", "resolution", "verification.solvers",
                   reads=("case", "effects", "resolution", "domain", "fluid", "body_force", "initial", "run",
                          "numerics"),
-                  ignores_at_zero=("run.output_every", "run.checkpoint_every"), warm_start=True),
+                  ignores_at_zero=("run.output_every", "run.checkpoint_every"),
+                  ignores_at_default=(("numerics.shifting_factor", 4.0),), warm_start=True),
     "fv": Solver("fv", "reference.grid", "verification.solvers_fv",
                  reads=("case", "effects", "domain", "fluid", "body_force", "reference"),
                  ignores=("reference.checkpoint_every",)),
