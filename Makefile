@@ -12,12 +12,16 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+# One 1-thread worker process per core (the cases are independent; each run's numbers do not depend on
+# the executor: tests/test_harness.py); JOBS=1 runs them in this process.
+JOBS ?= $(shell nproc 2>/dev/null || echo 1)
+
 verify: $(STAMP)
-	$(VENV)/bin/sphv verify --suite quick --out reports/verify
+	$(VENV)/bin/sphv verify --suite quick --out reports/verify --jobs $(JOBS)
 
 # The full suite: every accuracy goal at its resolution; long runs come from verification/records/full.
 verify-full: $(STAMP)
-	$(VENV)/bin/sphv verify --suite full --out reports/verify-full
+	$(VENV)/bin/sphv verify --suite full --out reports/verify-full --jobs $(JOBS)
 
 # Headless Chromium for the report test: installed from Debian only in CI, as root, within 5 minutes;
 # otherwise that test skips and says why.
