@@ -12,8 +12,9 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-# One 1-thread worker process per core (the cases are independent; each run's numbers do not depend on
-# the executor: tests/test_harness.py); JOBS=1 runs them in this process.
+# One 1-thread worker process per core (the cases are independent; tests/test_harness.py shows worker
+# processes giving the in-process numbers on its suite, but a chaotic case can part at round-off: the
+# jittered start read steady at t = 45.5 in a worker and 37.5 in process, README); JOBS=1 runs in process.
 JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 
 verify: $(STAMP)
