@@ -5,9 +5,9 @@
 A half-plane model in units of dx, with the solver's kernel at h = 1.3 dx: four rows of dummies at
 y = -0.5, -1.5, ... on the lattice, fluid rows at y = j + 0.5 slid by s along the wall. For each s
 it solves for the wall-normal displacements (d0, d1) of the first two fluid rows at which (a) the
-shift's count gradient sum_b [1 + R (W_ab/W(dx))^4] grad W_ab has no normal component on either
+shift's count gradient sum_b [1 + R (W_ab/W(dx))^n] grad W_ab has no normal component on either
 row, and (b) the kernel sum, which the own-mass summation density reads, equals the bulk's.
-R = 0.2 is the shipped tensile constant (sph_core.shifting.R).
+R defaults to the shipped tensile constant, sph_core.shifting.R.
 """
 import sys
 import warnings
@@ -15,10 +15,12 @@ import warnings
 import numpy as np
 from scipy.optimize import fsolve
 
-from sph_core.kernel import SUPPORT, dw_over_r, w
+from sph_core.kernel import SUPPORT, dw_over_r, lattice_volume, w
+from sph_core.shifting import N_EXP
+from sph_core.shifting import R as R_SHIPPED
 
-H = 1.3
-R = float(sys.argv[1]) if len(sys.argv) > 1 else 0.2
+H = 1.3                     # numerics.h_over_dx of the cavity scenes
+R = float(sys.argv[1]) if len(sys.argv) > 1 else R_SHIPPED
 W_DX = w(1.0, H)
 COLUMNS = np.arange(-8, 9)
 
@@ -40,14 +42,14 @@ def row_values(s, d):
         near = (r2 > 1e-20) & (r2 < (SUPPORT * H) ** 2)
         wab = np.array([w(x, H) for x in r2[near]])
         dwr = np.array([dw_over_r(x, H) for x in r2[near]])
-        weight = 1.0 + R * (wab / W_DX) ** 4
+        weight = 1.0 + R * (wab / W_DX) ** N_EXP
         out.append((w(0.0, H) + wab.sum(), (weight * (-r[near, 1]) * dwr).sum()))
     return out
 
 
 # fsolve warns when it cannot improve on a root already at round-off (the residuals are printed)
 warnings.filterwarnings("ignore", "The iteration is not making good progress")
-bulk = w(0.0, H) + sum(w(float(i * i + j * j), H) for i in range(-3, 4) for j in range(-3, 4) if i or j)
+bulk = 1.0 / lattice_volume(1.0, H)      # the kernel sum of every particle of the full lattice
 print(f"R = {R}: displacement of rows 0 / 1 off their lattice rows (dx; negative: towards the wall)")
 print(" s      shift at rest       density at rest    largest residual (count gradient, kernel sum)")
 for s in np.linspace(0.0, 0.5, 6):
