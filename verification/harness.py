@@ -138,7 +138,7 @@ def _plan_as_long_again(suite, case, runs: list[Run], store, records) -> list[Ru
     out = []
     for level in case.levels:
         src = next(r for r in runs if r.case_id == case.as_long_again and r.level == level)
-        rec, stale = _record_of(suite, src, store, records)
+        rec, _, stale = _record_of(suite, src, store, records)
         where = f"{src.case_id}@{level}"
         if rec is None:
             out.append(Run(case.id, case.solver, level, "", "", src.digest, None, source="pending",
@@ -160,18 +160,22 @@ def _plan_as_long_again(suite, case, runs: list[Run], store, records) -> list[Ru
     return out
 
 
-def _record_of(suite, run: Run, store, records) -> tuple[dict | None, bool]:
-    """(record, stale) of a planned run from the store or the suite's records, as :func:`execute` would
-    take it (a stale record only where the suite reports stale records); (None, False) if neither has it."""
-    if store is not None:
-        rec, _ = store.get(run.key)
-        if rec is not None:
-            return rec, False
+def _record_of(suite, run: Run, store, records, log=None) -> tuple[dict | None, str | None, bool]:
+    """(record, source, stale) of a planned run: from the store ("store"), else from the suite's records
+    ("record"; a stale one unless the suite recomputes stale records; a warm run's only if it started
+    from the same run); (None, None, False) if neither holds it. ``log`` is told of a damaged store entry."""
+    rec, state = store.get(run.key) if store is not None else (None, None)
+    if state == "damaged" and log is not None:
+        log(f"  damaged store entry for {run.case_id}@{run.level}: recomputing")
+    if rec is not None:
+        return rec, "store", False
     if records is not None:
         rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest, get(run.solver).scene_hash)
-        if rec is not None and (state == "fresh" or suite.stale == "report"):
-            return rec, state == "stale"
-    return None, False
+        if rec is not None and run.start is not None and rec.get("harness", {}).get("start") != run.start.key:
+            rec = None          # a record of the same scene that started elsewhere (or from rest)
+        if rec is not None and not (state == "stale" and suite.stale == "recompute"):
+            return rec, "record", state == "stale"
+    return None, None, False
 
 
 def _plan_case(case, only_level: int | None = None, extra: list | None = None) -> list[Run]:
@@ -216,24 +220,18 @@ def execute(suite, runs: list[Run], executor, store: RunStore, force: bool = Fal
             run.source, run.note = "pending", f"not available: {refused[run.case_id]}"
             continue
         if not force:
-            rec, state = store.get(run.key)
-            if state == "damaged":
-                log(f"  damaged store entry for {run.case_id}@{run.level}: recomputing")
-            if rec is not None:
+            rec, source, stale = _record_of(suite, run, store, records, log)
+            if source == "store":
                 run.record, run.source = rec, "store"
                 if _records_for(suite, records, run) and records.get(run.case_id, run.level, run.scene_hash,
                                                                      run.digest, get(run.solver).scene_hash)[1] != "fresh":
                     records.put(run.case_id, run.level, run.key, rec)     # the records follow the store
                 continue
-            if records is not None:
-                rec, state = records.get(run.case_id, run.level, run.scene_hash, run.digest, get(run.solver).scene_hash)
-                if rec is not None and run.start is not None and rec.get("harness", {}).get("start") != run.start.key:
-                    rec = None          # a record of the same scene that started elsewhere (or from rest)
-                if rec is not None and not (state == "stale" and suite.stale == "recompute"):
-                    run.record, run.source, run.stale = rec, "record", state == "stale"
-                    if run.stale:
-                        run.note = "stale record: computed with another code digest (--force recomputes)"
-                    continue
+            if source == "record":
+                run.record, run.source, run.stale = rec, "record", stale
+                if stale:
+                    run.note = "stale record: computed with another code digest (--force recomputes)"
+                continue
         todo.append(run)
     # a warm run needs its start run's final state: from the store, or computed first
     states: dict[str, tuple] = {}
