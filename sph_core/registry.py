@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 from . import diagnostics, laplacian, shifting
 from .assembly import PassSpec, Term
-from .effects import body_force, conduction, continuity, pressure, viscosity, walls
+from .effects import body_force, compressible_stress, conduction, continuity, pressure, viscosity, walls
 
 TERM_SOURCES = (
     continuity.terms,                                  # summation density or drho/dt
@@ -19,6 +19,7 @@ TERM_SOURCES = (
     walls.terms,                                       # dummy pressure (Adami et al. 2012)
     pressure.terms,
     viscosity.terms,
+    compressible_stress.terms,                         # div u != 0: the rest of the viscous stress
     conduction.terms,
     shifting.terms,
     body_force.terms,
@@ -30,6 +31,7 @@ PASSES = {
     "density": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "density_rate": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "walls": ("walls", (("fluid", "dl"),)),
+    "velocity_gradient": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "rates": ("fluid", (("fluid", "fl"), ("walls", "wl"))),
     "wall_heat": ("fluid", (("walls", "wl"),)),
     "dummy_heat": ("walls", (("fluid", "dl"),)),
@@ -56,6 +58,7 @@ class Config:
     initial: bool = False
     variable_density: bool = False
     variable_properties: bool = False
+    full_stress: bool = False
 
     @classmethod
     def of(cls, scene: dict, has_walls: bool) -> "Config":
@@ -75,6 +78,8 @@ class Config:
             variable_density="buoyancy_nonboussinesq" in eff,
             variable_properties="variable_properties" in eff,
             tensor_laplacian=renorm and num["laplacian"] == "tensor",
+            full_stress=(moving and "viscosity" in eff and "buoyancy_nonboussinesq" in eff
+                         and num["viscous_stress"] == "full"),
         )
 
 
@@ -87,7 +92,8 @@ def pass_specs(cfg: Config) -> dict[str, PassSpec]:
             if term not in terms:
                 terms.append(term)
     out = {}
-    for name, terms in by_stage.items():
+    for name in (n for n in PASSES if n in by_stage):    # the passes in the order of one evaluation
+        terms = by_stage[name]
         target, sources = PASSES[name]
         if not cfg.walls:
             sources = tuple(s for s in sources if s[0] != "walls")

@@ -51,7 +51,8 @@ from .registry import Config, initial_spec, laplacian_spec, pass_specs
 from .shifting import apply_shift
 from .state import Fluid, Walls
 
-STAGES = ("rest state", "neighbours", "density", "equation of state", "body acceleration", "walls", "rates", "diagnostics")
+STAGES = ("rest state", "neighbours", "density", "equation of state", "body acceleration", "walls",
+          "velocity gradient", "rates", "diagnostics")
 
 
 def _path(arg: str) -> str:
@@ -150,6 +151,8 @@ class Simulation:
             f.rho_rest = np.full(n, P.rho0)
         if cfg.variable_properties:
             f.eta = np.full(n, P.eta)
+        if cfg.full_stress:
+            f.sxx, f.sxy, f.syx, f.syy = (np.zeros(n) for _ in range(4))
         if cfg.thermal:
             f.T = initial_temperature(self.scene, f.x, f.y)
             f.k = np.full(n, P.k)
@@ -436,7 +439,10 @@ class Simulation:
         return theta_i + ramp * (held - theta_i)
 
     def rates(self) -> None:
-        """The rates pass alone, from the current density, pressure and wall values."""
+        """The rates pass (after the velocity gradient pass, where the scene has one), from the current
+        density, pressure and wall values."""
+        if "velocity_gradient" in self.passes:
+            self._call("velocity_gradient")
         self._call("rates")
 
     def shift(self, dt: float) -> None:
@@ -514,7 +520,8 @@ class Simulation:
     def explain(self) -> str:
         """The stages of one evaluation and the terms compiled into each pass."""
         lines = [f"scene {self.scene['name']}: effects {', '.join(self.scene['effects'])}",
-                 "stages: " + " -> ".join(s for s in STAGES if s != "rest state" or self.rest_state)]
+                 "stages: " + " -> ".join(s for s in STAGES if (s != "rest state" or self.rest_state)
+                                          and (s != "velocity gradient" or "velocity_gradient" in self.specs))]
         for name, spec in self.specs.items():
             srcs = ", ".join(f"{kind} ({lists} lists)" for kind, lists in spec.sources)
             lines.append(f"pass {name}: over the {spec.target}, gathering from {srcs}")

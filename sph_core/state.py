@@ -64,6 +64,10 @@ class Fluid(_ParticleArrays):
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
     rho_rest: np.ndarray | None = None  # rest density rho0 p_th / T (effect "buoyancy_nonboussinesq")
     eta: np.ndarray | None = None    # dynamic viscosity (effect "variable_properties")
+    sxx: np.ndarray | None = None    # compressible stress tau' (numerics.viscous_stress = "full")
+    sxy: np.ndarray | None = None
+    syx: np.ndarray | None = None
+    syy: np.ndarray | None = None
     qwall: np.ndarray | None = None  # diagnostics: heat from each wall side (n, 4)
 
 

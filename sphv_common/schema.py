@@ -170,6 +170,10 @@ NUMERICS_SECTION = {
                             "flow's present peak speed max|u| (Sun et al. 2017's U_max)", choices=("reference", "peak")),
     "shifting_factor": Field("float", 4.0, "the factor A of the shift amplitude A h U dt (sph_core.shifting; "
                              "Sun et al. 2017 take 4); for sensitivity studies, not for tuning", minimum=0.0),
+    "viscous_stress": Field("str", "full", "the viscous stress of a non-Boussinesq scene: 'full', with the "
+                            "compressible part div[eta (grad u^T - 2/3 div u I)] (sph_core.effects.compressible_stress), "
+                            "or 'shear', div(eta grad u) alone; a Boussinesq flow is solenoidal, so it has "
+                            "the shear part only", choices=("full", "shear")),
     "wall_image": Field("str", "linear", "the fluid fit at each dummy's mirror point (sph_core.effects.walls): "
                         "'linear' MLS and the odd no-slip image, or 'quadratic' MLS and the no-slip image's "
                         "even part s^2 d2u/dn2 from the same fit", choices=("linear", "quadratic")),

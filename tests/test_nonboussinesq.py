@@ -257,6 +257,41 @@ def test_the_conduction_profile_carries_a_uniform_flux_with_sutherland_conductiv
     assert np.ptp(np.diff(theta)) > 0.2 * abs(np.mean(np.diff(theta)))   # and visibly not linear
 
 
+def test_the_compressible_stress_is_exact_on_the_lattice_interior():
+    """sph_core.effects.compressible_stress on u = (x^2/2, x y), div u = 2x, with constant eta, away from the
+    walls (more than two supports, so every particle and every neighbour sees a whole lattice).
+
+    The corrected velocity gradient is exact for a quadratic field on a point-symmetric lattice (the
+    quadratic part of u_b - u_a is even in r_ab, the kernel gradient odd): G = [[x, 0], [y, x]], so
+    tau' = eta (G^T - 2/3 tr G I) = eta [[-x/3, y], [0, -x/3]]. tau' is linear, so the conservative
+    divergence gives M_xx div tau' / rho_a exactly, with M_xx = -sum_b V_b x_ab^2 (dW/dr)/r the lattice's
+    first moment (summed here from the kernel): div tau' = (eta/3) grad div u = (2 eta/3, 0)."""
+    from sph_core.kernel import dw_over_r
+    sim = Simulation(scene("cavity_nonboussinesq", "resolution=24", "fluid.epsilon=0.6", "fluid.properties='constant'"))
+    f, P = sim.fluid, sim.params
+    f.u[:], f.v[:] = 0.5 * f.x * f.x, f.x * f.y
+    sim.rates()
+    ax, ay = f.ax.copy(), f.ay.copy()
+    f.sxx[:] = f.sxy[:] = f.syx[:] = f.syy[:] = 0.0
+    sim._call("rates")                       # the same rates without the compressible stress
+    dax, day = ax - f.ax, ay - f.ay
+    sim.rates()                              # the stress again, to check it
+    margin = 4.0 * P.h + 0.5 * P.dx
+    inner = (f.x > margin) & (f.x < 1.0 - margin) & (f.y > margin) & (f.y < 1.0 - margin)
+    assert inner.sum() >= 100
+    eta = P.eta
+    for got, want in ((f.sxx, -eta * f.x / 3.0), (f.sxy, eta * f.y), (f.syx, 0.0 * f.x), (f.syy, -eta * f.x / 3.0)):
+        assert np.max(np.abs(got[inner] - want[inner])) <= 1e-9 * eta
+    k = np.arange(-4, 5) * P.dx
+    ox, oy = np.meshgrid(k, k)
+    r2 = ox * ox + oy * oy
+    m_xx = -float(np.sum([f.vol[inner].mean() * x * x * dw_over_r(q, P.h) for x, q in zip(ox.ravel(), r2.ravel())]))
+    want = m_xx * 2.0 * eta / 3.0 / f.rho[inner]
+    assert np.max(np.abs(dax[inner] / want - 1.0)) <= 1e-6
+    assert np.max(np.abs(day[inner])) <= 1e-6 * np.max(want)
+    assert 0.9 < m_xx < 1.1     # the lattice moment of the Wendland C2 kernel at h = 1.3 dx, near 1
+
+
 @pytest.mark.xfail(strict=True, reason="issue #9 must-show 4 not met: the resting stratified gas at epsilon = 0.6 "
                    "does not stay at rest with the cavity's numerics (the conservative pressure gradient: at 20 per "
                    "side the largest speed passes 0.03 U_b by t = 2 and the run diverges by t = 15; at 40 per side "

@@ -10,8 +10,8 @@ with the dynamic viscosity eta = rho0 nu (constant properties, so eta_ab =
 eta); with effect ``variable_properties`` each particle carries its own eta_a
 (:mod:`.properties`) and a pair the harmonic mean. The compressible part of the
 stress, div[eta (grad u^T - 2/3 div u I)], which is not zero where the rest
-volume changes (div u = D ln T / Dt of an ideal gas at fixed p_th), is not
-included yet: the FiPy low-Mach reference has it. The pair
+volume changes (div u = D ln T / Dt of an ideal gas at fixed p_th), is
+:mod:`.compressible_stress`, compiled for non-Boussinesq scenes. The pair
 force is antisymmetric, so linear momentum is conserved.
 """
 from numba import njit
