@@ -35,7 +35,7 @@ from sphv_common.errors import SceneError
 from sphv_common.schema import SIDES
 
 from .assembly import compile_pass
-from .effects import buoyancy
+from .effects import buoyancy, compressible_stress
 from .effects.body_force import uniform_body_force
 from .effects.pressure import equation_of_state, equation_of_state_rest
 from .effects.properties import Properties
@@ -152,6 +152,7 @@ class Simulation:
         if cfg.variable_properties:
             f.eta = np.full(n, P.eta)
         if cfg.full_stress:
+            f.gxx, f.gxy, f.gyx, f.gyy = (np.zeros(n) for _ in range(4))
             f.sxx, f.sxy, f.syx, f.syy = (np.zeros(n) for _ in range(4))
         if cfg.thermal:
             f.T = initial_temperature(self.scene, f.x, f.y)
@@ -200,6 +201,8 @@ class Simulation:
                 walls.eta = np.full(nw, P.eta)
             if "fixed_temperature_walls" in eff:
                 walls.T_wall = walls.T.copy()
+        if cfg.full_stress:
+            walls.sxx, walls.sxy, walls.syx, walls.syy = (np.zeros(nw) for _ in range(4))
         return walls
 
     def _sort_walls(self):
@@ -443,6 +446,8 @@ class Simulation:
         density, pressure and wall values."""
         if "velocity_gradient" in self.passes:
             self._call("velocity_gradient")
+            if self.walls is not None:
+                compressible_stress.wall_stress(self)
         self._call("rates")
 
     def shift(self, dt: float) -> None:

@@ -64,6 +64,10 @@ class Fluid(_ParticleArrays):
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
     rho_rest: np.ndarray | None = None  # rest density rho0 p_th / T (effect "buoyancy_nonboussinesq")
     eta: np.ndarray | None = None    # dynamic viscosity (effect "variable_properties")
+    gxx: np.ndarray | None = None    # velocity gradient G_ij = d_j u_i (numerics.viscous_stress = "full")
+    gxy: np.ndarray | None = None
+    gyx: np.ndarray | None = None
+    gyy: np.ndarray | None = None
     sxx: np.ndarray | None = None    # compressible stress tau' (numerics.viscous_stress = "full")
     sxy: np.ndarray | None = None
     syx: np.ndarray | None = None
@@ -98,6 +102,10 @@ class Walls(_ParticleArrays):
     T_held: np.ndarray | None = None   # held theta of a fixed-temperature dummy, NaN elsewhere (properties)
     T_mirror: np.ndarray | None = None  # fluid theta at the dummy's mirror point (rest density)
     eta: np.ndarray | None = None      # dynamic viscosity (effect "variable_properties")
+    sxx: np.ndarray | None = None      # compressible stress tau' of the ghost field (numerics.viscous_stress)
+    sxy: np.ndarray | None = None
+    syx: np.ndarray | None = None
+    syy: np.ndarray | None = None
     rank: np.ndarray | None = None     # index of the dummy's mirror point in the cell-sorted mirror set
     image_s2: np.ndarray | None = None  # squared wall distance of a dummy behind one wall, 0 in a corner
     heat_side: np.ndarray | None = None  # the side whose thermal condition the dummy carries (diagnostics)

@@ -267,7 +267,7 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior():
     divergence gives M_xx div tau' / rho_a exactly, with M_xx = -sum_b V_b x_ab^2 (dW/dr)/r the lattice's
     first moment (summed here from the kernel): div tau' = (eta/3) grad div u = (2 eta/3, 0)."""
     from sph_core.kernel import dw_over_r
-    sim = Simulation(scene("cavity_nonboussinesq", "resolution=24", "fluid.epsilon=0.6", "fluid.properties='constant'"))
+    sim = Simulation(scene("cavity_nonboussinesq", "resolution=40", "fluid.epsilon=0.6", "fluid.properties='constant'"))
     f, P = sim.fluid, sim.params
     f.u[:], f.v[:] = 0.5 * f.x * f.x, f.x * f.y
     sim.rates()
@@ -290,6 +290,27 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior():
     assert np.max(np.abs(dax[inner] / want - 1.0)) <= 1e-6
     assert np.max(np.abs(day[inner])) <= 1e-6 * np.max(want)
     assert 0.9 < m_xx < 1.1     # the lattice moment of the Wendland C2 kernel at h = 1.3 dx, near 1
+
+    # beside the walls: u = (sin pi x sin pi y, 0) is no-slip on every wall, and the odd image the ghosts
+    # carry continues it, so the dummies' stress (from the fluid's gradient at their mirror points) adds no
+    # error of its own: the first row's force, corners left out, is as close to (eta/3) grad div u / rho
+    # as the interior's, within half as much again (either wall treatment that was tried and dropped gave
+    # errors larger than the force itself there)
+    pi = math.pi
+    f.u[:], f.v[:] = np.sin(pi * f.x) * np.sin(pi * f.y), 0.0
+    sim.ghost_values()
+    sim.rates()
+    ax, ay = f.ax.copy(), f.ay.copy()
+    sim.walls.sxx[:] = sim.walls.sxy[:] = sim.walls.syx[:] = sim.walls.syy[:] = 0.0
+    f.sxx[:] = f.sxy[:] = f.syx[:] = f.syy[:] = 0.0
+    sim._call("rates")
+    ex = eta / 3.0 * -pi * pi * np.sin(pi * f.x) * np.sin(pi * f.y) / f.rho
+    ey = eta / 3.0 * pi * pi * np.cos(pi * f.x) * np.cos(pi * f.y) / f.rho
+    err = np.hypot(ax - f.ax - ex, ay - f.ay - ey) / (eta * pi * pi / 3.0)
+    rows = np.sort(np.stack([f.x, 1.0 - f.x, f.y, 1.0 - f.y]) / P.dx, axis=0)
+    first = (rows[0] < 1.0) & (rows[1] > 6.0)
+    assert first.sum() >= 40
+    assert np.max(err[first]) <= 1.5 * np.max(err[inner]), (np.max(err[first]), np.max(err[inner]))
 
 
 @pytest.mark.xfail(strict=True, reason="issue #9 must-show 4 not met: the resting stratified gas at epsilon = 0.6 "

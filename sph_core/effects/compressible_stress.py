@@ -10,22 +10,41 @@ incompressible limit). This effect adds the rest,
 
     tau'_ij = eta (d_i u_j - (2/3) delta_ij div u),
 
-in two passes. The ``velocity_gradient`` pass, after the wall condition,
-takes G_ij = d_j u_i at each fluid particle from its fluid and dummy
-neighbours with the kernel-gradient correction (Bonet & Lok 1999; exact for a
-linear field on any arrangement):
+in two stages. After the wall condition, the ``velocity_gradient`` pass takes
+G_ij = d_j u_i at each fluid particle from its fluid and dummy neighbours, with
+the kernel-gradient correction (Bonet & Lok 1999; exact for a linear field on
+any arrangement):
 
     G_a = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1,
 
-and writes tau'_a. The rates pass adds its divergence in the conservative
-form of the pressure term (:mod:`.pressure`, with -p I replaced by tau'):
+and writes G_a and tau'_a. A dummy d takes the gradient of the ghost field it
+carries, the no-slip image u_d = 2 u_wall - u(x_m) of the fluid at its mirror
+point x_m = R_d x_d + c (R_d the reflection, -1 along each axis the dummy was
+mirrored across): G_d = -G(x_m) R_d, G(x_m) the linear MLS fit of the fluid's
+G (:func:`wall_stress`, the fit of :mod:`..probe` that the wall condition
+uses), and from it tau'_d with the dummy's eta. The rates pass adds the
+divergence in the difference form
 
-    m_a dv_a/dt += sum_b (V_a^2 tau'_a + V_b^2 tau'_b) . grad_a W_ab,
+    m_a dv_a/dt += V_a sum_b V_b (tau'_b - tau'_a) . grad_a W_ab,
 
-antisymmetric in (a, b), so linear momentum is kept. A dummy carries no
-stress of its own: a wall pair takes tau'_b = tau'_a (the stress continued
-evenly into the wall). With a constant eta the added force is
-(eta/3) grad(div u). It is compiled for the scenes with effect
+which is consistent beside a wall whatever the dummies' volumes: the
+conservative form sum_b (V_a^2 tau'_a + V_b^2 tau'_b) . grad_a W_ab leaves
+tau'_a sum_b V_b^2 grad_a W_ab, which vanishes only where the fluid's and the
+dummies' volumes agree; they do not (V_lat = 0.99 dx^2 against dx^2 at h =
+1.3 dx), and the remainder grows as 1/dx: on the test field named below the first row's
+wall-normal force was off by 12 % at 40 per side and 23 % at 80. The pair
+force is not antisymmetric, so momentum is kept to truncation error only (as
+with ``numerics.pressure_gradient = "corrected"``); the term is small beside
+the shear stress and the pressure. Two other wall treatments were tried on
+u = (sin pi x sin pi y, 0), whose odd image the no-slip ghost reproduces:
+continuing the fluid particle's own stress into the wall, tau'_b = tau'_a,
+and the corrected gradient at each dummy from its fluid neighbours, one-sided
+and thin beyond the first dummy layer. With either, the first fluid row's force
+was wrong by more than its own size at 40 per side; with the mirror-point
+gradient and the difference form it is within 4 % of the exact one away from
+the corners (the interior's lattice error) and within 15 % in them.
+
+With a constant eta the added force is (eta/3) grad(div u). It is compiled for the scenes with effect
 ``buoyancy_nonboussinesq``, where div u = D ln T*/Dt (at fixed p_th) is part of
 the flow, unless ``numerics.viscous_stress = "shear"``; a Boussinesq flow is
 solenoidal, and its scenes do not have it.
@@ -33,13 +52,13 @@ solenoidal, and its scenes do not have it.
 On a lattice the velocity gradient is exact for a quadratic field, and the
 force of a stress linear in x is M_a . grad tau' / rho_a (M_a the kernel's
 first-moment matrix, :mod:`..gradient_correction`): the divergence is
-uncorrected, so it carries the kernel's moment deficit, 1 - M_xx (a few per
-cent at h = 1.3 dx), as the pressure term does (``tests/test_nonboussinesq.py``).
-Measured (``experiments/compressible-stress``): at Ra 1e4, epsilon 0.6,
-Sutherland's law, 50 per side, the term lowers p_th_ratio by 0.13 % at t = 32
-and nu_hot by 0.19 % at steady state.
+uncorrected, so it carries the kernel's moment deficit, 1 - M_xx (about 4 %
+at h = 1.3 dx), as the pressure term does (``tests/test_nonboussinesq.py``).
 """
+import numpy as np
 from numba import njit
+
+from ..probe import mls_fit
 
 
 @njit(inline="always", cache=True)
@@ -63,25 +82,36 @@ gyy += dv * gsy
 FINISH = """
 cxx, cxy = corrected(gxx, gxy, mxx, mxy, myy)
 cyx, cyy = corrected(gyx, gyy, mxx, mxy, myy)
+t_gxx[a], t_gxy[a], t_gyx[a], t_gyy[a] = cxx, cxy, cyx, cyy
 t_sxx[a], t_sxy[a], t_syx[a], t_syy[a] = stress({eta}, cxx, cxy, cyx, cyy)
 """
 
-FORCE_FLUID = """
-va2 = d_vol * d_vol
-vb2 = s_vol[b] * s_vol[b]
-pfx += ((va2 * d_sxx + vb2 * s_sxx[b]) * rx + (va2 * d_sxy + vb2 * s_sxy[b]) * ry) * dwr
-pfy += ((va2 * d_syx + vb2 * s_syx[b]) * rx + (va2 * d_syy + vb2 * s_syy[b]) * ry) * dwr
+FORCE = """
+vab = d_vol * s_vol[b]
+pfx += vab * ((s_sxx[b] - d_sxx) * rx + (s_sxy[b] - d_sxy) * ry) * dwr
+pfy += vab * ((s_syx[b] - d_syx) * rx + (s_syy[b] - d_syy) * ry) * dwr
 """
 
-FORCE_WALLS = """
-vv = d_vol * d_vol + s_vol[b] * s_vol[b]
-pfx += vv * (d_sxx * rx + d_sxy * ry) * dwr
-pfy += vv * (d_syx * rx + d_syy * ry) * dwr
-"""
+
+
+def wall_stress(sim) -> None:
+    """tau'_d of every dummy from the gradient of its ghost velocity, G_d = -G(x_m) R_d (module docstring)."""
+    f, w = sim.fluid, sim.walls
+    fields = np.stack([f.gxx, f.gxy, f.gyx, f.gyy])
+    fit = np.empty((4, w.n))
+    mx, my, _, _ = sim.mirror_points
+    geom = (sim.grid_params, sim.ipx, sim.ipy, sim.params.h)
+    mls_fit(mx, my, sim.mirror_nbrs.nbr, sim.mirror_nbrs.cnt, f.x, f.y, f.h, fields, np.zeros((4, w.n)), geom, fit)
+    g = fit[:, w.rank]
+    flip_x = np.where(w.mx != w.x, 1.0, -1.0)     # -R_d: +1 along an axis the dummy was mirrored across
+    flip_y = np.where(w.my != w.y, 1.0, -1.0)
+    eta = w.eta if w.eta is not None else sim.params.eta
+    w.sxx[:], w.sxy[:], w.syx[:], w.syy[:] = stress(eta, g[0] * flip_x, g[1] * flip_y, g[2] * flip_x, g[3] * flip_y)
 
 
 def terms(cfg):
-    """The velocity gradient pass and the stress divergence of the rates pass (``cfg.full_stress``)."""
+    """The velocity gradient pass and the stress divergence of the rates pass (``cfg.full_stress``); the
+    dummies' stress is :func:`wall_stress`'s."""
     from ..assembly import Term
     from ..gradient_correction import moment_terms
     if not cfg.full_stress:
@@ -92,7 +122,6 @@ def terms(cfg):
     gradient = Term("velocity gradient", "velocity_gradient", "G_a M_a^-1, tau'_a = eta (G^T - 2/3 tr G I)",
                     acc=acc, pair={"fluid": GRADIENT, "walls": GRADIENT}, finish=FINISH.format(eta=eta),
                     imports=imports)
-    return moment_terms("velocity_gradient") + [
-            gradient,
-            Term("compressible stress", "rates", "sum_b (V_a^2 tau'_a + V_b^2 tau'_b) . grad_a W_ab",
-                 acc={"fx": "0.0", "fy": "0.0"}, pair={"fluid": FORCE_FLUID, "walls": FORCE_WALLS})]
+    force = Term("compressible stress", "rates", "V_a sum_b V_b (tau'_b - tau'_a) . grad_a W_ab",
+                 acc={"fx": "0.0", "fy": "0.0"}, pair={"fluid": FORCE, "walls": FORCE})
+    return moment_terms("velocity_gradient") + [gradient, force]
