@@ -31,8 +31,8 @@ which is consistent beside a wall whatever the dummies' volumes: the
 conservative form sum_b (V_a^2 tau'_a + V_b^2 tau'_b) . grad_a W_ab leaves
 tau'_a sum_b V_b^2 grad_a W_ab, which vanishes only where the fluid's and the
 dummies' volumes agree; they do not (V_lat = 0.99 dx^2 against dx^2 at h =
-1.3 dx), and the remainder grows as 1/dx: on the test field named below the first row's
-wall-normal force was off by 12 % at 40 per side and 23 % at 80. The pair
+1.3 dx), and the remainder grows as 1/dx: on the test field named below, the
+first row's wall-normal force was off by 12 % at 40 per side and 23 % at 80. The pair
 force is not antisymmetric, so momentum is kept to truncation error only (as
 with ``numerics.pressure_gradient = "corrected"``); the term is small beside
 the shear stress and the pressure. Two other wall treatments were tried on
@@ -44,8 +44,8 @@ was wrong by more than its own size at 40 per side; with the mirror-point
 gradient and the difference form it is within 4 % of the exact one away from
 the corners (the interior's lattice error) and within 15 % in them.
 
-With a constant eta the added force is (eta/3) grad(div u). It is compiled for the scenes with effect
-``buoyancy_nonboussinesq``, where div u = D ln T*/Dt (at fixed p_th) is part of
+With a constant eta the added force is (eta/3) grad(div u). It is compiled for
+the scenes with effect ``buoyancy_nonboussinesq``, where div u = D ln T*/Dt (at fixed p_th) is part of
 the flow, unless ``numerics.viscous_stress = "shear"``; a Boussinesq flow is
 solenoidal, and its scenes do not have it.
 
@@ -91,7 +91,6 @@ vab = d_vol * s_vol[b]
 pfx += vab * ((s_sxx[b] - d_sxx) * rx + (s_sxy[b] - d_sxy) * ry) * dwr
 pfy += vab * ((s_syx[b] - d_syx) * rx + (s_syy[b] - d_syy) * ry) * dwr
 """
-
 
 
 def wall_stress(sim) -> None:
