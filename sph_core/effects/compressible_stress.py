@@ -42,7 +42,8 @@ and the corrected gradient at each dummy from its fluid neighbours, one-sided
 and thin beyond the first dummy layer. With either, the first fluid row's force
 was wrong by more than its own size at 40 per side; with the mirror-point
 gradient and the difference form it is within 4 % of the exact one away from
-the corners (the interior's lattice error) and within 15 % in them.
+the corners (the interior's lattice error) and within 15 % in them
+(``experiments/compressible-stress/wall_check.py``).
 
 With a constant eta the added force is (eta/3) grad(div u). It is compiled for
 the scenes with effect ``buoyancy_nonboussinesq``, where div u = D ln T*/Dt (at fixed p_th) is part of
