@@ -257,14 +257,14 @@ def test_the_conduction_profile_carries_a_uniform_flux_with_sutherland_conductiv
     assert np.ptp(np.diff(theta)) > 0.2 * abs(np.mean(np.diff(theta)))   # and visibly not linear
 
 
-def test_the_compressible_stress_is_exact_on_the_lattice_interior():
+def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_beside_the_walls():
     """sph_core.effects.compressible_stress on u = (x^2/2, x y), div u = 2x, with constant eta, away from the
     walls (more than two supports, so every particle and every neighbour sees a whole lattice).
 
     The corrected velocity gradient is exact for a quadratic field on a point-symmetric lattice (the
     quadratic part of u_b - u_a is even in r_ab, the kernel gradient odd): G = [[x, 0], [y, x]], so
-    tau' = eta (G^T - 2/3 tr G I) = eta [[-x/3, y], [0, -x/3]]. tau' is linear, so the conservative
-    divergence gives M_xx div tau' / rho_a exactly, with M_xx = -sum_b V_b x_ab^2 (dW/dr)/r the lattice's
+    tau' = eta (G^T - 2/3 tr G I) = eta [[-x/3, y], [0, -x/3]]. tau' is linear, so the divergence
+    (the difference form) gives M_xx div tau' / rho_a exactly, with M_xx = -sum_b V_b x_ab^2 (dW/dr)/r the lattice's
     first moment (summed here from the kernel): div tau' = (eta/3) grad div u = (2 eta/3, 0)."""
     from sph_core.kernel import dw_over_r
     sim = Simulation(scene("cavity_nonboussinesq", "resolution=40", "fluid.epsilon=0.6", "fluid.properties='constant'"))
@@ -273,6 +273,7 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior():
     sim.rates()
     ax, ay = f.ax.copy(), f.ay.copy()
     f.sxx[:] = f.sxy[:] = f.syx[:] = f.syy[:] = 0.0
+    sim.walls.sxx[:] = sim.walls.sxy[:] = sim.walls.syx[:] = sim.walls.syy[:] = 0.0
     sim._call("rates")                       # the same rates without the compressible stress
     dax, day = ax - f.ax, ay - f.ay
     sim.rates()                              # the stress again, to check it
