@@ -12,7 +12,8 @@ evaluation as an explicit pipeline of stages (:data:`STAGES`):
 1. ``neighbours``: sort the fluid by cell, rebuild the neighbour lists
    (fluid-fluid, fluid-wall, dummy-fluid, mirror-point-fluid);
 2. ``density``: summation density (or, at t = 0 of a continuity scene, the
-   Laplacian factors alone) in the kernel-sum pass;
+   Laplacian factors alone) in the kernel-sum pass, and there too the velocity
+   gradient of the compressible stress (:mod:`.effects.compressible_stress`);
 3. ``equation of state``: p and V = m / rho; with continuity density the
    density-rate pass first advances rho over the step (:mod:`.integrator`);
    ``body acceleration``: buoyancy sets each particle's (bx, by) from its T
@@ -20,6 +21,8 @@ evaluation as an explicit pipeline of stages (:data:`STAGES`):
 4. ``walls``: dummy pressure (a pass over the dummies) and the ghost values,
    each the moving-least-squares fit of :mod:`.probe` at the dummy's mirror
    point, mirrored by the rule of its wall (:mod:`.effects.walls`);
+   ``velocity gradient``: with continuity density, the compressible stress's
+   gradient pass; with it or in the density pass, each dummy's stress;
 5. ``rates``: forces, heat and the shifting gradients in one pass;
 6. ``diagnostics``: outside the hot loop (:mod:`.diagnostics`), every N steps.
 """
@@ -442,12 +445,12 @@ class Simulation:
         return theta_i + ramp * (held - theta_i)
 
     def rates(self) -> None:
-        """The rates pass (after the velocity gradient pass, where the scene has one), from the current
-        density, pressure and wall values."""
+        """The rates pass, from the current density, pressure and wall values (with the compressible
+        stress: after the velocity gradient pass, where the scene has one, and the dummies' stress)."""
         if "velocity_gradient" in self.passes:
             self._call("velocity_gradient")
-            if self.walls is not None:
-                compressible_stress.wall_stress(self)
+        if self.cfg.full_stress and self.walls is not None:
+            compressible_stress.wall_stress(self)
         self._call("rates")
 
     def shift(self, dt: float) -> None:
@@ -533,5 +536,6 @@ class Simulation:
             lines += [f"  - {t.name}: {t.doc}" for t in spec.terms]
         if self.walls is not None and self.ghosts:
             lines.append("ghost values (MLS at mirror points): " + ", ".join(
-                f"{name} from fluid {src}" for name, src, _, _ in self.ghosts))
+                f"{name} from fluid {src}" for name, src, _, _ in self.ghosts)
+                + (", tau' from fluid G (effects.compressible_stress)" if self.cfg.full_stress else ""))
         return "\n".join(lines)

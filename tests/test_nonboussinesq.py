@@ -270,13 +270,13 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
     sim = Simulation(scene("cavity_nonboussinesq", "resolution=40", "fluid.epsilon=0.6", "fluid.properties='constant'"))
     f, P = sim.fluid, sim.params
     f.u[:], f.v[:] = 0.5 * f.x * f.x, f.x * f.y
-    sim.rates()
+    sim.evaluate()                           # the gradient is gathered in the density pass
     ax, ay = f.ax.copy(), f.ay.copy()
     f.sxx[:] = f.sxy[:] = f.syx[:] = f.syy[:] = 0.0
     sim.walls.sxx[:] = sim.walls.sxy[:] = sim.walls.syx[:] = sim.walls.syy[:] = 0.0
     sim._call("rates")                       # the same rates without the compressible stress
     dax, day = ax - f.ax, ay - f.ay
-    sim.rates()                              # the stress again, to check it
+    sim.evaluate()                           # the stress again, to check it
     margin = 4.0 * P.h + 0.5 * P.dx
     inner = (f.x > margin) & (f.x < 1.0 - margin) & (f.y > margin) & (f.y < 1.0 - margin)
     assert inner.sum() >= 100
@@ -299,8 +299,7 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
     # errors larger than the force itself there)
     pi = math.pi
     f.u[:], f.v[:] = np.sin(pi * f.x) * np.sin(pi * f.y), 0.0
-    sim.ghost_values()
-    sim.rates()
+    sim.evaluate()
     ax, ay = f.ax.copy(), f.ay.copy()
     sim.walls.sxx[:] = sim.walls.sxy[:] = sim.walls.syx[:] = sim.walls.syy[:] = 0.0
     f.sxx[:] = f.sxy[:] = f.syx[:] = f.syy[:] = 0.0

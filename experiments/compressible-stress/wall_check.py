@@ -5,8 +5,8 @@
 u = (sin pi x sin pi y, 0) is no-slip on every wall of the unit cavity, and the no-slip ghost
 (the odd image of the fluid at each dummy's mirror point) continues it, so the exact added
 force is (eta/3) grad div u / rho. The cavity is the non-Boussinesq scene at rest temperature
-(constant properties, so eta is uniform), evaluated once; the force is the rates pass with the
-stress minus the rates pass with every tau' set to zero. Prints the largest error, in units of
+(constant properties, so eta is uniform), evaluated once at its initial positions; the force is
+the rates pass with the stress minus the rates pass with every tau' set to zero. Prints the largest error, in units of
 eta pi^2 / 3, by distance from the nearest wall in rows, over all particles and with the corners
 (fewer than 6 rows from a second wall) left out.
 """
@@ -23,8 +23,7 @@ sim = Simulation(load_scene("verification/scenes/cavity_nonboussinesq.toml",
 f, w, P = sim.fluid, sim.walls, sim.params
 pi = np.pi
 f.u[:], f.v[:] = np.sin(pi * f.x) * np.sin(pi * f.y), 0.0
-sim.ghost_values()
-sim.rates()
+sim.evaluate()
 ax, ay = f.ax.copy(), f.ay.copy()
 for tau in (f.sxx, f.sxy, f.syx, f.syy, w.sxx, w.sxy, w.syx, w.syy):
     tau[:] = 0.0

@@ -10,14 +10,22 @@ incompressible limit). This effect adds the rest,
 
     tau'_ij = eta (d_i u_j - (2/3) delta_ij div u),
 
-in two stages. After the wall condition, the ``velocity_gradient`` pass takes
+in two stages. The density pass (with summation density; with continuity
+density a ``velocity_gradient`` pass of its own after the wall condition) takes
 G_ij = d_j u_i at each fluid particle from its fluid and dummy neighbours, with
 the kernel-gradient correction (Bonet & Lok 1999; exact for a linear field on
 any arrangement):
 
     G_a = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1,
 
-and writes G_a and tau'_a. A dummy d takes the gradient of the ghost field it
+and writes G_a and tau'_a. The density pass reads the dummies' ghost
+velocities, which a non-Boussinesq scene takes before it
+(:meth:`..simulation.Simulation.evaluate`), and the volumes V_b of the
+previous evaluation, as its Laplacian factors do: the correction makes G
+exact for a linear field whatever the weights V_b, as long as M_a has the
+same ones, so the lag of one step in V_b (a relative change of order
+dt div u) costs no order of accuracy. Gathering G there saves a neighbour
+loop, about a tenth of the step at 4e4 particles. A dummy d takes the gradient of the ghost field it
 carries, the no-slip image u_d = 2 u_wall - u(x_m) of the fluid at its mirror
 point x_m = R_d x_d + c (R_d the reflection, -1 along each axis the dummy was
 mirrored across): G_d = -G(x_m) R_d, G(x_m) the linear MLS fit of the fluid's
@@ -110,18 +118,19 @@ def wall_stress(sim) -> None:
 
 
 def terms(cfg):
-    """The velocity gradient pass and the stress divergence of the rates pass (``cfg.full_stress``); the
-    dummies' stress is :func:`wall_stress`'s."""
+    """The velocity gradient (in the density pass with summation density, else a pass of its own) and the
+    stress divergence of the rates pass (``cfg.full_stress``); the dummies' stress is :func:`wall_stress`'s."""
     from ..assembly import Term
     from ..gradient_correction import moment_terms
-    if not cfg.full_stress:
+    if not cfg.full_stress or cfg.initial:       # the masses' kernel sum at t = 0 needs no gradient
         return []
+    stage = "density" if cfg.summation else "velocity_gradient"
     eta = "d_eta" if cfg.variable_properties else "prm_eta"
     acc = {k: "0.0" for k in ("gxx", "gxy", "gyx", "gyy")}
     imports = {"sph_core.effects.compressible_stress": "stress", "sph_core.gradient_correction": "corrected"}
-    gradient = Term("velocity gradient", "velocity_gradient", "G_a M_a^-1, tau'_a = eta (G^T - 2/3 tr G I)",
+    gradient = Term("velocity gradient", stage, "G_a M_a^-1, tau'_a = eta (G^T - 2/3 tr G I)",
                     acc=acc, pair={"fluid": GRADIENT, "walls": GRADIENT}, finish=FINISH.format(eta=eta),
                     imports=imports)
     force = Term("compressible stress", "rates", "V_a sum_b V_b (tau'_b - tau'_a) . grad_a W_ab",
                  acc={"fx": "0.0", "fy": "0.0"}, pair={"fluid": FORCE, "walls": FORCE})
-    return moment_terms("velocity_gradient") + [gradient, force]
+    return moment_terms(stage) + [gradient, force]
