@@ -200,9 +200,9 @@ def compile_pass(spec: PassSpec):
         directory = Path(numba.config.CACHE_DIR or Path(__file__).parent / "__pycache__") / "generated"
         directory.mkdir(parents=True, exist_ok=True)
         path = directory / f"{key}.py"
-        if not path.exists() or path.read_text() != source:
+        if not path.exists() or path.read_text(encoding="utf-8") != source:
             tmp = path.with_suffix(f".tmp{id(spec)}")
-            tmp.write_text(source)
+            tmp.write_text(source, encoding="utf-8")
             tmp.replace(path)
         module_spec = importlib.util.spec_from_file_location(f"sph_core._generated.{key}", path)
         module = importlib.util.module_from_spec(module_spec)

@@ -32,7 +32,7 @@ def source_digest() -> str:
         if "__pycache__" in path.parts:   # the generated passes live there (sph_core.assembly)
             continue
         h.update(path.relative_to(PACKAGE).as_posix().encode())
-        h.update(code_text(path.read_text()).encode())
+        h.update(code_text(path.read_text(encoding="utf-8")).encode())
     return h.hexdigest()[:16]
 
 

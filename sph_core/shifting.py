@@ -25,7 +25,12 @@ present peak speed max|u| (the U_max of Sun et al.), capped at |dr_a| <= 0.1 h, 
 velocity corrected to the new position to first order,
 u_a += dr_a . grad u_a, grad u_a = sum_b V_b (u_b - u_a) grad_a W_ab (v alike);
 with continuity density rho is such a field too (Sun et al. 2017),
-while summation density is recomputed from the new positions.
+while summation density is recomputed from the new positions. Where the
+scene has the compressible stress (:mod:`.effects.compressible_stress`, the
+non-Boussinesq scenes), grad u and grad v are its kernel-gradient-corrected
+G = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1 of the same evaluation,
+gathered once: the correction is then exact for a linear velocity on any
+arrangement, where the uncorrected sum gives M_a grad u.
 
 The temperature is not corrected: a shifted particle keeps its T, so the
 shift moves heat with the particle and sum_a m_a c_p T_a changes only through
@@ -118,21 +123,17 @@ def terms(cfg):
     from .assembly import Term
     if not cfg.shifting:
         return []
-    pair = """
-gsx = s_vol[b] * rx * dwr
-gsy = s_vol[b] * ry * dwr
-sw = shift_weight(wab, prm_inv_w_dx)
-c0x += sw * rx * dwr
-c0y += sw * ry * dwr
-du = s_u[b] - d_u
-dv = s_v[b] - d_v
-g00 += du * gsx
-g01 += du * gsy
-g10 += dv * gsx
-g11 += dv * gsy
-"""
-    acc = ["c0x", "c0y", "g00", "g01", "g10", "g11"]
-    finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\nt_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
+    grad = "gsx = s_vol[b] * rx * dwr\ngsy = s_vol[b] * ry * dwr\n"
+    weight = "sw = shift_weight(wab, prm_inv_w_dx)\nc0x += sw * rx * dwr\nc0y += sw * ry * dwr\n"
+    acc = ["c0x", "c0y"]
+    finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\n"
+    if cfg.full_stress:         # grad u, grad v are the compressible stress's corrected G (docstring)
+        pair = weight + (grad if not cfg.summation else "")
+    else:
+        pair = grad + weight + ("du = s_u[b] - d_u\ndv = s_v[b] - d_v\n"
+                                "g00 += du * gsx\ng01 += du * gsy\ng10 += dv * gsx\ng11 += dv * gsy\n")
+        acc += ["g00", "g01", "g10", "g11"]
+        finish += "t_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
     if not cfg.summation:
         pair += "drr = s_rho[b] - d_rho\ng30 += drr * gsx\ng31 += drr * gsy\n"
         acc += ["g30", "g31"]
@@ -148,7 +149,10 @@ g11 += dv * gsy
             pairs[kind] = pair.replace("sw = shift_weight(wab, prm_inv_w_dx)",
                                        ref[kind] + "sw = shift_weight(wab, 1.0 / w(prm_dx2 * vr, hab))")
         pairs["fluid"] = pairs["fluid"].replace("c0x += sw", "sw *= s_m[b] / (s_rho_rest[b] * prm_v_lat)\nc0x += sw")
-    return [Term("shifting gradients", "rates", "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab; grad u, v, rho",
+    grads = ", ".join((["u", "v"] if not cfg.full_stress else []) + (["rho"] if not cfg.summation else []))
+    doc = "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab" + (f"; grad {grads}" if grads else "") \
+        + ("; grad u, v: the compressible stress's G" if cfg.full_stress else "")
+    return [Term("shifting gradients", "rates", doc,
                  acc={k: "0.0" for k in acc}, pair=pairs, finish=finish,
                  imports={"sph_core.shifting": "shift_weight", **({"sph_core.kernel": "w"} if cfg.variable_density else {})},
                  wab=True)]

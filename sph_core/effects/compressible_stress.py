@@ -18,7 +18,10 @@ any arrangement):
 
     G_a = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1,
 
-and writes G_a and tau'_a. The density pass reads the dummies' ghost
+and writes G_a (as ``fluid.gu``, ``fluid.gv``: grad u, grad v) and tau'_a.
+The particle shift's first-order velocity correction
+(:mod:`..shifting`) reads the same G, so a scene with this effect gathers no
+second, uncorrected velocity gradient in the rates pass. The density pass reads the dummies' ghost
 velocities, which a non-Boussinesq scene takes before it
 (:meth:`..simulation.Simulation.evaluate`), and the volumes V_b of the
 previous evaluation, as its Laplacian factors do: the correction makes G
@@ -91,7 +94,7 @@ gyy += dv * gsy
 FINISH = """
 cxx, cxy = corrected(gxx, gxy, mxx, mxy, myy)
 cyx, cyy = corrected(gyx, gyy, mxx, mxy, myy)
-t_gxx[a], t_gxy[a], t_gyx[a], t_gyy[a] = cxx, cxy, cyx, cyy
+t_gu[a, 0], t_gu[a, 1], t_gv[a, 0], t_gv[a, 1] = cxx, cxy, cyx, cyy
 t_sxx[a], t_sxy[a], t_syx[a], t_syy[a] = stress({eta}, cxx, cxy, cyx, cyy)
 """
 
@@ -105,7 +108,8 @@ pfy += vab * ((s_syx[b] - d_syx) * rx + (s_syy[b] - d_syy) * ry) * dwr
 def wall_stress(sim) -> None:
     """tau'_d of every dummy from the gradient of its ghost velocity, G_d = -G(x_m) R_d (module docstring)."""
     f, w = sim.fluid, sim.walls
-    fields = np.stack([f.gxx, f.gxy, f.gyx, f.gyy])
+    fields = np.empty((4, f.n))                 # G_xx, G_xy, G_yx, G_yy, rows (a strided copy: cheap)
+    fields[:2], fields[2:] = f.gu.T, f.gv.T
     fit = np.empty((4, w.n))
     mx, my, _, _ = sim.mirror_points
     geom = (sim.grid_params, sim.ipx, sim.ipy, sim.params.h)
