@@ -7,7 +7,8 @@ cache-load time of the first force evaluation is reported apart), repeats
 interactions per second (pairs within 2h, counted once per step for one pass;
 each step runs the density and the rates pass over them). The Boussinesq
 cavity as shipped follows at the same sizes (its pairs: fluid-fluid only), then the non-Boussinesq
-cavity as shipped with its cost over the Boussinesq one. The per-effect cost
+cavity as shipped with its cost over the Boussinesq one, from blocks of steps of the two
+timed alternately in one process (:func:`paired_cost`). The per-effect cost
 is the median time per particle-step of scene variants that add one effect
 at a time. Where PySPH is importable (or ``--pysph-python`` names an
 interpreter that has it), its own Taylor-Green example runs beside ours with
@@ -90,6 +91,23 @@ def measure(resolution: int, threads: int, steps: int, repeats: int, extra=(), s
             "pair_interactions_per_s": pairs * steps / med, "setup_and_jit_s": first}
 
 
+def paired_cost(resolution: int, threads: int, steps: int, repeats: int) -> dict:
+    """The non-Boussinesq cavity's step over the Boussinesq cavity's, both as shipped at ``resolution``
+    per side, timed in alternating blocks of ``steps`` steps within one process (after a warm-up of each),
+    so that both see the machine in the same state: the median of the ``repeats`` block ratios. On this
+    shared machine the throughput of one scene moved by up to a factor 1.8 between runs minutes apart,
+    so two separate medians gave ratios from 1.03 to 2.39 for one code (README)."""
+    numba.set_num_threads(threads)
+    sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", "fluid.Ra=1e5"])),
+            Simulation(load_scene(LEQUERE, [f"resolution={resolution}"]))]
+    for sim in sims:
+        _time_steps(sim, 3)
+    pairs = [(_time_steps(sims[0], steps), _time_steps(sims[1], steps)) for _ in range(repeats)]
+    ratios = [n / b for b, n in pairs]
+    return {"resolution": resolution, "threads": threads, "steps": steps, "repeats": repeats,
+            "ratios": ratios, "cost_over_boussinesq": statistics.median(ratios)}
+
+
 def _pysph_python(explicit: str | None) -> str | None:
     """The interpreter that has PySPH: ``--pysph-python``, else this one if it imports pysph."""
     if explicit:
@@ -121,9 +139,9 @@ def pysph_taylor_green(python: str, nx: int, threads: int, h_over_dx: float, t_e
 BASE_OVERRIDES: list[str] = []
 
 
-def _scene_rows(scene_file, extra, sizes, threads, args, base=None) -> list[dict]:
+def _scene_rows(scene_file, extra, sizes, threads, args, cost: bool = False) -> list[dict]:
     """:func:`measure` a shipped scene at every size and thread count, printing a row for each; with
-    ``base`` (the rows of another scene at the same sizes) also its cost over that scene's step."""
+    ``cost``, also the non-Boussinesq step's cost over the Boussinesq step's (:func:`paired_cost`)."""
     rows = []
     for n in sizes:
         res = int(round(math.sqrt(n)))
@@ -131,14 +149,15 @@ def _scene_rows(scene_file, extra, sizes, threads, args, base=None) -> list[dict
             if t > numba.config.NUMBA_NUM_THREADS:
                 continue
             m = measure(res, t, args.steps, args.repeats, extra, scene_file=scene_file)
-            cost = ""
-            if base is not None:
-                ref = next(c for c in base if c["resolution"] == res and c["threads"] == t)
-                m["cost_over_boussinesq"] = ref["particle_steps_per_s"] / m["particle_steps_per_s"]
-                cost = f"   x{m['cost_over_boussinesq']:.2f}"
+            note = ""
+            if cost:                    # from alternating blocks, not from the two scenes' row medians
+                paired = paired_cost(res, t, args.steps, max(args.repeats, 9))
+                m["cost_over_boussinesq"], m["cost_ratios"] = paired["cost_over_boussinesq"], paired["ratios"]
+                q1, _, q3 = statistics.quantiles(paired["ratios"], n=4)
+                note = f"   x{m['cost_over_boussinesq']:.2f} (quartiles {q1:.2f}-{q3:.2f}, {len(paired['ratios'])} paired blocks)"
             rows.append(m)
             print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
-                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}{cost}")
+                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}{note}")
     return rows
 
 
@@ -170,7 +189,7 @@ def main(args) -> int:
     print(f"\nnon-Boussinesq cavity as shipped (the Le Quere scene: epsilon 0.6, Sutherland, h per particle; "
           f"from its start at T0), {args.steps} steps x {args.repeats} repeats, and its step's cost over the "
           f"Boussinesq cavity's (issue #9 goal: at most 1.5):")
-    out["cavity_nonboussinesq"] = _scene_rows(LEQUERE, [], sizes, threads, args, base=out["cavity"])
+    out["cavity_nonboussinesq"] = _scene_rows(LEQUERE, [], sizes, threads, args, cost=True)
     res = int(round(math.sqrt(sizes[0])))
     t = max(threads)
     t = min(t, numba.config.NUMBA_NUM_THREADS)
