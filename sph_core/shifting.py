@@ -143,12 +143,11 @@ def terms(cfg):
         # the rest-volume fraction sum_b V*_b W_ab is what is uniform: a fluid neighbour counts with its
         # rest volume m_b / rho*_b (in units of V_lat), a dummy with V_lat; the tensile term's reference
         # W(dx) is taken at the pair's rest spacing dx (V*_ab / V_lat)^(1/2) (module docstring)
-        ref = {"fluid": "vr = 0.5 * (d_m / d_rho_rest + s_m[b] / s_rho_rest[b]) / prm_v_lat\n",
-               "walls": "vr = 0.5 * (d_m / (d_rho_rest * prm_v_lat) + 1.0)\n"}
+        ref = {"fluid": "vr = 0.5 * (d_v_rest + s_v_rest[b])\n", "walls": "vr = 0.5 * (d_v_rest + 1.0)\n"}
         for kind in pairs:
             pairs[kind] = pair.replace("sw = shift_weight(wab, prm_inv_w_dx)",
                                        ref[kind] + "sw = shift_weight(wab, 1.0 / w(prm_dx2 * vr, hab))")
-        pairs["fluid"] = pairs["fluid"].replace("c0x += sw", "sw *= s_m[b] / (s_rho_rest[b] * prm_v_lat)\nc0x += sw")
+        pairs["fluid"] = pairs["fluid"].replace("c0x += sw", "sw *= s_v_rest[b]\nc0x += sw")
     grads = ", ".join((["u", "v"] if not cfg.full_stress else []) + (["rho"] if not cfg.summation else []))
     doc = "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab" + (f"; grad {grads}" if grads else "") \
         + ("; grad u, v: the compressible stress's G" if cfg.full_stress else "")

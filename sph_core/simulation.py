@@ -151,7 +151,7 @@ class Simulation:
                 if not cfg.summation:
                     f.grho = np.zeros((n, 2))
         if cfg.variable_density:
-            f.rho_rest = np.full(n, P.rho0)
+            f.rho_rest, f.v_rest = np.full(n, P.rho0), np.ones(n)
         if cfg.variable_properties:
             f.eta = np.full(n, P.eta)
         if cfg.full_stress:

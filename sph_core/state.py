@@ -64,6 +64,7 @@ class Fluid(_ParticleArrays):
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
     rho_rest: np.ndarray | None = None  # rest density rho0 p_th / T (effect "buoyancy_nonboussinesq")
+    v_rest: np.ndarray | None = None    # rest volume m / rho_rest over V_lat (effect "buoyancy_nonboussinesq")
     eta: np.ndarray | None = None    # dynamic viscosity (effect "variable_properties")
     sxx: np.ndarray | None = None    # compressible stress tau' (numerics.viscous_stress = "full")
     sxy: np.ndarray | None = None

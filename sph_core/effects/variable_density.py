@@ -130,6 +130,7 @@ class RestState:
         self.rho0 = sim.params.rho0
         self.eta = sim.params.h / math.sqrt(sim.lattice_volume)
         self.h0 = sim.params.h
+        self.v_lat = sim.lattice_volume
         self.mass = math.fsum(sim.fluid.m)
 
     @staticmethod
@@ -149,13 +150,15 @@ class RestState:
         return np.where(fixed, Tw * Tw / Tm, Tm)
 
     def update_fluid(self, sim) -> float:
-        """Set ``fluid.rho_rest`` and ``fluid.h`` from the temperatures (before the neighbour search,
+        """Set ``fluid.rho_rest``, ``fluid.v_rest`` and ``fluid.h`` from the temperatures (before the neighbour search,
         which sizes its cells from h); return P."""
         f, eps = sim.fluid, self.epsilon
         P = thermodynamic_pressure(f.m, f.T, eps, self.mass)
         np.divide(self.rho0 * P, absolute_temperature(f.T, eps), out=f.rho_rest)
-        np.multiply(np.sqrt(f.m / f.rho_rest), self.eta, out=f.h)
+        np.divide(f.m, f.rho_rest, out=f.v_rest)
+        np.multiply(np.sqrt(f.v_rest), self.eta, out=f.h)
         np.maximum(f.h, self.h0, out=f.h)
+        f.v_rest /= self.v_lat                         # in units of V_lat (the shift's weights read it)
         return P
 
     def update_walls(self, sim, P: float) -> None:
