@@ -27,10 +27,14 @@ u_a += dr_a . grad u_a, grad u_a = sum_b V_b (u_b - u_a) grad_a W_ab (v alike);
 with continuity density rho is such a field too (Sun et al. 2017),
 while summation density is recomputed from the new positions. Where the
 scene has the compressible stress (:mod:`.effects.compressible_stress`, the
-non-Boussinesq scenes), grad u and grad v are its kernel-gradient-corrected
-G = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1 of the same evaluation,
-gathered once: the correction is then exact for a linear velocity on any
-arrangement, where the uncorrected sum gives M_a grad u.
+non-Boussinesq scenes), grad u and grad v are the same sums gathered once with
+the stress's velocity gradient in the density pass (the previous evaluation's
+volumes V_b as weights, a relative change of order dt div u), not again in
+the rates pass. Its kernel-gradient-corrected G, exact for a linear velocity,
+was tried in their place and dropped: the shift's operator would no longer be
+the Boussinesq scenes' in the epsilon -> 0 limit (the Ra 1e4 cavity at
+epsilon 0.005, 50 per side: nu_hot 2.2404 with it, 2.2384 without, the
+Boussinesq run 2.2330).
 
 The temperature is not corrected: a shifted particle keeps its T, so the
 shift moves heat with the particle and sum_a m_a c_p T_a changes only through
@@ -127,7 +131,7 @@ def terms(cfg):
     weight = "sw = shift_weight(wab, prm_inv_w_dx)\nc0x += sw * rx * dwr\nc0y += sw * ry * dwr\n"
     acc = ["c0x", "c0y"]
     finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\n"
-    if cfg.full_stress:         # grad u, grad v are the compressible stress's corrected G (docstring)
+    if cfg.full_stress:         # grad u, grad v: the sums the compressible stress gathers (docstring)
         pair = weight + (grad if not cfg.summation else "")
     else:
         pair = grad + weight + ("du = s_u[b] - d_u\ndv = s_v[b] - d_v\n"
@@ -150,7 +154,7 @@ def terms(cfg):
         pairs["fluid"] = pairs["fluid"].replace("c0x += sw", "sw *= s_v_rest[b]\nc0x += sw")
     grads = ", ".join((["u", "v"] if not cfg.full_stress else []) + (["rho"] if not cfg.summation else []))
     doc = "sum_b [1 + R (W/W(dx))^n] V_b grad W_ab" + (f"; grad {grads}" if grads else "") \
-        + ("; grad u, v: the compressible stress's G" if cfg.full_stress else "")
+        + ("; grad u, v from the velocity gradient" if cfg.full_stress else "")
     return [Term("shifting gradients", "rates", doc,
                  acc={k: "0.0" for k in acc}, pair=pairs, finish=finish,
                  imports={"sph_core.shifting": "shift_weight", **({"sph_core.kernel": "w"} if cfg.variable_density else {})},

@@ -155,7 +155,7 @@ class Simulation:
         if cfg.variable_properties:
             f.eta = np.full(n, P.eta)
         if cfg.full_stress:
-            f.gu, f.gv = np.zeros((n, 2)), np.zeros((n, 2))   # G, shared with the shift's correction
+            f.gxx, f.gxy, f.gyx, f.gyy = (np.zeros(n) for _ in range(4))
             f.sxx, f.sxy, f.syx, f.syy = (np.zeros(n) for _ in range(4))
         if cfg.thermal:
             f.T = initial_temperature(self.scene, f.x, f.y)

@@ -36,7 +36,7 @@ class Fluid(_ParticleArrays):
     """Fluid particles, kept in cell order (``pid`` is the original index)."""
 
     DERIVED = ("p", "vol", "ax", "ay", "dT", "drho", "lam_v", "lam_c", "gc", "gu", "gv", "grho",
-               "sxx", "sxy", "syx", "syy")
+               "gxx", "gxy", "gyx", "gyy", "sxx", "sxy", "syx", "syy")
     SCRATCH = ("qwall",)
 
     x: np.ndarray
@@ -59,13 +59,17 @@ class Fluid(_ParticleArrays):
     lam_v: np.ndarray | None = None  # Laplacian factors (viscosity, conduction)
     lam_c: np.ndarray | None = None
     gc: np.ndarray | None = None     # shifting: concentration gradient (n, 2)
-    gu: np.ndarray | None = None     # grad u, grad v (n, 2): shifting's, or the compressible stress's corrected G
+    gu: np.ndarray | None = None     # shifting: grad u, grad v (n, 2), uncorrected sums
     gv: np.ndarray | None = None
     grho: np.ndarray | None = None   # shifting with continuity density: grad rho (n, 2)
     h: np.ndarray | None = None      # per-particle smoothing length (numerics.smoothing_length)
     rho_rest: np.ndarray | None = None  # rest density rho0 p_th / T (effect "buoyancy_nonboussinesq")
     v_rest: np.ndarray | None = None    # rest volume m / rho_rest over V_lat (effect "buoyancy_nonboussinesq")
     eta: np.ndarray | None = None    # dynamic viscosity (effect "variable_properties")
+    gxx: np.ndarray | None = None    # velocity gradient G_ij = d_j u_i, corrected (numerics.viscous_stress = "full")
+    gxy: np.ndarray | None = None
+    gyx: np.ndarray | None = None
+    gyy: np.ndarray | None = None
     sxx: np.ndarray | None = None    # compressible stress tau' (numerics.viscous_stress = "full")
     sxy: np.ndarray | None = None
     syx: np.ndarray | None = None

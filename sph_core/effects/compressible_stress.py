@@ -18,10 +18,13 @@ any arrangement):
 
     G_a = [sum_b V_b (u_b - u_a) (x) grad_a W_ab] M_a^-1,
 
-and writes G_a (as ``fluid.gu``, ``fluid.gv``: grad u, grad v) and tau'_a.
-The particle shift's first-order velocity correction
-(:mod:`..shifting`) reads the same G, so a scene with this effect gathers no
-second, uncorrected velocity gradient in the rates pass. The density pass reads the dummies' ghost
+and writes G_a and tau'_a. With a particle shift (:mod:`..shifting`) it
+also writes the uncorrected sums, ``fluid.gu`` and ``fluid.gv``, which are the
+shift's own gradient (its first-order velocity correction is the Boussinesq
+scenes' operator, so that the epsilon -> 0 limit has the Boussinesq numerics;
+with the corrected G there the Ra 1e4 cavity at epsilon 0.005, 50 per side,
+gave nu_hot 0.09 % higher), and the rates pass gathers no second velocity
+gradient. The density pass reads the dummies' ghost
 velocities, which a non-Boussinesq scene takes before it
 (:meth:`..simulation.Simulation.evaluate`), and the volumes V_b of the
 previous evaluation, as its Laplacian factors do: the correction makes G
@@ -94,8 +97,12 @@ gyy += dv * gsy
 FINISH = """
 cxx, cxy = corrected(gxx, gxy, mxx, mxy, myy)
 cyx, cyy = corrected(gyx, gyy, mxx, mxy, myy)
-t_gu[a, 0], t_gu[a, 1], t_gv[a, 0], t_gv[a, 1] = cxx, cxy, cyx, cyy
+t_gxx[a], t_gxy[a], t_gyx[a], t_gyy[a] = cxx, cxy, cyx, cyy
 t_sxx[a], t_sxy[a], t_syx[a], t_syy[a] = stress({eta}, cxx, cxy, cyx, cyy)
+"""
+
+SHIFT_SUMS = """
+t_gu[a, 0], t_gu[a, 1], t_gv[a, 0], t_gv[a, 1] = gxx, gxy, gyx, gyy
 """
 
 FORCE = """
@@ -108,8 +115,7 @@ pfy += vab * ((s_syx[b] - d_syx) * rx + (s_syy[b] - d_syy) * ry) * dwr
 def wall_stress(sim) -> None:
     """tau'_d of every dummy from the gradient of its ghost velocity, G_d = -G(x_m) R_d (module docstring)."""
     f, w = sim.fluid, sim.walls
-    fields = np.empty((4, f.n))                 # G_xx, G_xy, G_yx, G_yy, rows (a strided copy: cheap)
-    fields[:2], fields[2:] = f.gu.T, f.gv.T
+    fields = np.stack([f.gxx, f.gxy, f.gyx, f.gyy])
     fit = np.empty((4, w.n))
     mx, my, _, _ = sim.mirror_points
     geom = (sim.grid_params, sim.ipx, sim.ipy, sim.params.h)
@@ -132,9 +138,10 @@ def terms(cfg):
     eta = "d_eta" if cfg.variable_properties else "prm_eta"
     acc = {k: "0.0" for k in ("gxx", "gxy", "gyx", "gyy")}
     imports = {"sph_core.effects.compressible_stress": "stress", "sph_core.gradient_correction": "corrected"}
-    gradient = Term("velocity gradient", stage, "G_a M_a^-1, tau'_a = eta (G^T - 2/3 tr G I)",
-                    acc=acc, pair={"fluid": GRADIENT, "walls": GRADIENT}, finish=FINISH.format(eta=eta),
-                    imports=imports)
+    finish = FINISH.format(eta=eta) + (SHIFT_SUMS if cfg.shifting else "")
+    gradient = Term("velocity gradient", stage, "G_a M_a^-1, tau'_a = eta (G^T - 2/3 tr G I)"
+                    + ("; the shift's grad u, v: the sums before M_a^-1" if cfg.shifting else ""),
+                    acc=acc, pair={"fluid": GRADIENT, "walls": GRADIENT}, finish=finish, imports=imports)
     force = Term("compressible stress", "rates", "V_a sum_b V_b (tau'_b - tau'_a) . grad_a W_ab",
                  acc={"fx": "0.0", "fy": "0.0"}, pair={"fluid": FORCE, "walls": FORCE})
     return moment_terms(stage) + [gradient, force]
