@@ -31,10 +31,14 @@ non-Boussinesq scenes), grad u and grad v are the same sums gathered once with
 the stress's velocity gradient in the density pass (the previous evaluation's
 volumes V_b as weights, a relative change of order dt div u), not again in
 the rates pass. Its kernel-gradient-corrected G, exact for a linear velocity,
-was tried in their place and dropped: the shift's operator would no longer be
-the Boussinesq scenes' in the epsilon -> 0 limit (the Ra 1e4 cavity at
-epsilon 0.005, 50 per side: nu_hot 2.2404 with it, 2.2384 without, the
-Boussinesq run 2.2330).
+was tried in their place and dropped, because the shift's operator would then
+not be the Boussinesq scenes' in the epsilon -> 0 limit. The full suite's case
+``sph.cavity_nonboussinesq.eps0005.ra1e4`` (Ra 1e4, epsilon 0.005, 50 per
+side) against the Boussinesq run's nu_hot 2.2330: 2.2404 (+0.33 %) with the
+corrected G (commit bdc26d5), 2.2384 (+0.24 %) with the sums gathered in the
+rates pass (151b1ab) and 2.2356 (+0.12 %) with them taken from the density
+pass. The last two differ only in the lag of the weights, so differences of
+0.1 % between such runs are the scatter of a single run, not the operator's.
 
 The temperature is not corrected: a shifted particle keeps its T, so the
 shift moves heat with the particle and sum_a m_a c_p T_a changes only through

@@ -20,11 +20,10 @@ any arrangement):
 
 and writes G_a and tau'_a. With a particle shift (:mod:`..shifting`) it
 also writes the uncorrected sums, ``fluid.gu`` and ``fluid.gv``, which are the
-shift's own gradient (its first-order velocity correction is the Boussinesq
-scenes' operator, so that the epsilon -> 0 limit has the Boussinesq numerics;
-with the corrected G there the Ra 1e4 cavity at epsilon 0.005, 50 per side,
-gave nu_hot 0.09 % higher), and the rates pass gathers no second velocity
-gradient. The density pass reads the dummies' ghost
+shift's own gradient (its first-order velocity correction stays the
+Boussinesq scenes' operator, so that the epsilon -> 0 limit has the Boussinesq
+numerics; :mod:`..shifting` gives the figures), and the rates pass gathers no
+second velocity gradient. The density pass reads the dummies' ghost
 velocities, which a non-Boussinesq scene takes before it
 (:meth:`..simulation.Simulation.evaluate`), and the volumes V_b of the
 previous evaluation, as its Laplacian factors do: the correction makes G
