@@ -21,8 +21,9 @@ evaluation as an explicit pipeline of stages (:data:`STAGES`):
 4. ``walls``: dummy pressure (a pass over the dummies) and the ghost values,
    each the moving-least-squares fit of :mod:`.probe` at the dummy's mirror
    point, mirrored by the rule of its wall (:mod:`.effects.walls`);
-   ``velocity gradient``: with continuity density, the compressible stress's
-   gradient pass; with it or in the density pass, each dummy's stress;
+   ``velocity gradient`` (the compressible stress): a pass of its own with
+   continuity density (with summation density the density pass gathers it),
+   then each dummy's stress from the fluid's gradient at its mirror point;
 5. ``rates``: forces, heat and the shifting gradients in one pass;
 6. ``diagnostics``: outside the hot loop (:mod:`.diagnostics`), every N steps.
 """

@@ -95,8 +95,8 @@ def paired_cost(resolution: int, threads: int, steps: int, repeats: int) -> dict
     """The non-Boussinesq cavity's step over the Boussinesq cavity's, both as shipped at ``resolution``
     per side, timed in alternating blocks of ``steps`` steps within one process (after a warm-up of each),
     so that both see the machine in the same state: the median of the ``repeats`` block ratios. On this
-    shared machine the throughput of one scene moved by up to a factor 1.8 between runs minutes apart,
-    so two separate medians gave ratios from 1.03 to 2.39 for one code (README)."""
+    shared machine the throughput of one scene moves by tens of per cent between runs minutes apart, and
+    two separate medians gave ratios from 1.03 to 1.87 for one code (README, issue #9's cost)."""
     numba.set_num_threads(threads)
     sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", "fluid.Ra=1e5"])),
             Simulation(load_scene(LEQUERE, [f"resolution={resolution}"]))]

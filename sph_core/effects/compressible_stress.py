@@ -30,7 +30,7 @@ previous evaluation, as its Laplacian factors do: the correction makes G
 exact for a linear field whatever the weights V_b, as long as M_a has the
 same ones, so the lag of one step in V_b (a relative change of order
 dt div u) costs no order of accuracy. Gathering G there saves a neighbour
-loop, about a tenth of the step at 4e4 particles. A dummy d takes the gradient of the ghost field it
+loop. A dummy d takes the gradient of the ghost field it
 carries, the no-slip image u_d = 2 u_wall - u(x_m) of the fluid at its mirror
 point x_m = R_d x_d + c (R_d the reflection, -1 along each axis the dummy was
 mirrored across): G_d = -G(x_m) R_d, G(x_m) the linear MLS fit of the fluid's
