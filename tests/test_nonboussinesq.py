@@ -363,3 +363,31 @@ def test_the_conduction_limit_at_epsilon_06_has_the_exact_thermodynamic_pressure
 def test_the_conduction_limit_at_epsilon_06_has_nu_1(conduction_limit):
     """Issue #8 must-show 5's conduction limit, beyond Boussinesq: nu_hot within 0.5 % of 1."""
     assert abs(conduction_limit["nu_hot"] - 1.0) <= 0.005
+
+
+def test_the_shift_reads_the_uncorrected_velocity_sums_of_the_stress_gather():
+    """With the compressible stress, the density pass gathers grad u once: the stress takes the corrected
+    G = S_a M_a^-1, exact for a linear field, and the shift's velocity correction the sums S_a =
+    sum_b V_b (u_b - u_a) (x) grad_a W_ab themselves, the operator the Boussinesq scenes' rates pass
+    gathers (sph_core.shifting), which for a linear field is M_a grad u, about 4 % short on the lattice
+    at h = 1.3 dx. The volumes are the previous evaluation's, so the field is evaluated twice in place."""
+    from sph_core.kernel import w_and_dw_over_r
+    sim = Simulation(scene("cavity_nonboussinesq", "resolution=24", "fluid.epsilon=0.6"))
+    f, P = sim.fluid, sim.params
+    assert sim.cfg.full_stress and sim.cfg.shifting and "velocity_gradient" not in sim.passes
+    g = np.array([[0.4, -0.2], [0.1, 0.3]])          # G_ij = d_j u_i
+    f.u[:], f.v[:] = g[0, 0] * f.x + g[0, 1] * f.y, g[1, 0] * f.x + g[1, 1] * f.y
+    sim.evaluate()
+    sim.evaluate()
+    margin = 2.0 * P.h + 0.5 * P.dx                  # no dummy in the support
+    inner = np.flatnonzero((f.x > margin) & (f.x < 1 - margin) & (f.y > margin) & (f.y < 1 - margin))
+    assert inner.size >= 50
+    for a in inner[::7]:
+        rx, ry = f.x[a] - f.x, f.y[a] - f.y
+        dwr = np.array([w_and_dw_over_r(r2, P.h)[1] for r2 in rx * rx + ry * ry])
+        dwr[a] = 0.0
+        m = -np.array([[np.sum(f.vol * rx * rx * dwr), np.sum(f.vol * rx * ry * dwr)],
+                       [np.sum(f.vol * ry * rx * dwr), np.sum(f.vol * ry * ry * dwr)]])
+        np.testing.assert_allclose([f.gxx[a], f.gxy[a], f.gyx[a], f.gyy[a]], g.ravel(), rtol=0, atol=1e-10)
+        np.testing.assert_allclose(np.r_[f.gu[a], f.gv[a]], (g @ m).ravel(), rtol=0, atol=1e-10)
+        assert abs(m[0, 0] - 1.0) > 0.01               # so the two are told apart
