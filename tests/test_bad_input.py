@@ -138,6 +138,7 @@ CASES = [
     ("reference-out", lambda d: ["reference", BOUS, "--out", FORBIDDEN], "--out"),
     ("verify-out", lambda d: ["verify", "--out", FORBIDDEN], "--out"),
     ("bench-json", lambda d: ["bench", "--json", FORBIDDEN + "/bench.json"], "--json"),
+    ("bench-against", lambda d: ["bench", "--against", str(d)], "--against"),
     # too large for the machine
     ("run-too-large", lambda d: ["run", COND, "--set", "resolution=1000000000"], "resolution"),
     ("reference-too-large", lambda d: ["reference", BOUS, "--grid", "1000000"], "reference.grid"),

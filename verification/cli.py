@@ -142,6 +142,9 @@ def _add_bench(sub):
     p.add_argument("--pysph-python", default=None, metavar="PATH",
                    help="a Python interpreter with PySPH installed, for the side-by-side run")
     p.add_argument("--pysph-t-end", type=float, default=0.1, help="end time of the PySPH runs (default 0.1)")
+    p.add_argument("--against", default=None, metavar="DIR",
+                   help="another checkout (e.g. a git worktree of an older commit): only time this one against it, "
+                        "in alternating blocks of --steps steps (at least 9 pairs), and print the throughput ratios")
     p.set_defaults(func=_cmd_bench)
 
 
@@ -165,6 +168,10 @@ def _cmd_bench(args) -> int:
             raise SceneError("--sizes", f"{n} particles: {str(err).split(': ', 1)[1]}") from None
     if args.json:
         ensure_writable_dir(Path(args.json).resolve().parent, "--json")
+    if args.against is not None:
+        from . import bench_against
+        bench_against.check_checkout(args.against)
+        return bench_against.main(args)
     return bench.main(args)
 
 
