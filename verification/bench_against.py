@@ -9,7 +9,8 @@ and the two take turns: one block of ``steps`` steps in this checkout, then
 one in the other, the order swapped every block, the worker that waits
 blocked on its pipe. Each block pair gives a ratio of throughputs
 (this / other); the median of ``repeats`` pairs is reported with its
-quartiles. JIT compilation and cache loading fall in the workers' warm-up
+quartiles, and beside it each checkout's throughput from its median block
+time. JIT compilation and cache loading fall in the workers' warm-up
 and are not timed. The other checkout needs only the API both sides share:
 ``sphv_common.scene.load_scene``, ``sph_core.simulation.Simulation``,
 ``sph_core.integrator.kick_drift_kick`` and ``sph_core.timestep.stable_dt``
@@ -84,18 +85,22 @@ def compare(other: Path, resolution: int, threads: int, steps: int, repeats: int
     here = Path(__file__).resolve().parents[1]
     mine, theirs = _Worker(here, resolution, threads), _Worker(other, resolution, threads)
     try:
-        ratios = []
+        times = []
         for i in range(repeats):
             if i % 2 == 0:
                 a, b = mine.block(steps), theirs.block(steps)
             else:
                 b, a = theirs.block(steps), mine.block(steps)
-            ratios.append(b / a)            # equal steps and particles: the throughput ratio is the time ratio
+            times.append((a, b))
     finally:
         mine.close()
         theirs.close()
+    ratios = [b / a for a, b in times]      # equal steps and particles: the throughput ratio is the time ratio
+    work = mine.particles * steps
     return {"particles": mine.particles, "threads": threads, "steps": steps, "repeats": repeats,
-            "ratios": ratios, "median_ratio": statistics.median(ratios)}
+            "ratios": ratios, "median_ratio": statistics.median(ratios),
+            "particle_steps_per_s": work / statistics.median(a for a, _ in times),
+            "other_particle_steps_per_s": work / statistics.median(b for _, b in times)}
 
 
 def main(args) -> int:
@@ -105,13 +110,14 @@ def main(args) -> int:
     repeats = max(args.repeats, 9)
     print(f"sphv bench --against {other}: Taylor-Green scene as shipped, {repeats} pairs of {args.steps}-step "
           f"blocks, alternating (order swapped each pair); this checkout's throughput over the other's")
-    print(f"{'particles':>10} {'threads':>7} {'median':>7} {'quartiles':>13}")
+    print(f"{'particles':>10} {'threads':>7} {'median':>7} {'quartiles':>13} {'this (p-steps/s)':>17} {'other':>10}")
     rows = []
     for n in sizes:
         for t in threads:
             r = compare(other, int(round(math.sqrt(n))), t, args.steps, repeats)
             q1, _, q3 = statistics.quantiles(r["ratios"], n=4)
-            print(f"{r['particles']:>10} {t:>7} {r['median_ratio']:>7.3f} {q1:>6.3f}-{q3:<6.3f}", flush=True)
+            print(f"{r['particles']:>10} {t:>7} {r['median_ratio']:>7.3f} {q1:>6.3f}-{q3:<6.3f} "
+                  f"{r['particle_steps_per_s']:>17.3e} {r['other_particle_steps_per_s']:>10.3e}", flush=True)
             rows.append(r)
     if args.json:
         from sphv_common.atomic import write_json_atomic
