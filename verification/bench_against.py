@@ -6,7 +6,7 @@ between levels 1.6 times apart from minute to minute (README, issue #7). Here
 each checkout runs in a worker process of its own (its own imports, its own
 Numba cache), both hold the Taylor-Green scene as shipped at the same size,
 and the two take turns: one block of ``steps`` steps in this checkout, then
-one in the other, the order swapped every block, the worker that waits
+one in the other, the order swapped every pair, the worker that waits
 blocked on its pipe. Each block pair gives a ratio of throughputs
 (this / other); the median of ``repeats`` pairs is reported with its
 quartiles, and beside it each checkout's throughput from its median block
@@ -83,7 +83,12 @@ class _Worker:
 def compare(other: Path, resolution: int, threads: int, steps: int, repeats: int) -> dict:
     """Block ratios of this checkout's throughput over ``other``'s at one size and thread count."""
     here = Path(__file__).resolve().parents[1]
-    mine, theirs = _Worker(here, resolution, threads), _Worker(other, resolution, threads)
+    mine = _Worker(here, resolution, threads)
+    try:
+        theirs = _Worker(other, resolution, threads)
+    except BaseException:
+        mine.close()
+        raise
     try:
         times = []
         for i in range(repeats):
