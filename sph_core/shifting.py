@@ -37,8 +37,9 @@ not be the Boussinesq scenes' in the epsilon -> 0 limit. The full suite's case
 side) against the Boussinesq run's nu_hot 2.2330: 2.2404 (+0.33 %) with the
 corrected G (commit bdc26d5), 2.2384 (+0.24 %) with the sums gathered in the
 rates pass (151b1ab) and 2.2356 (+0.12 %) with them taken from the density
-pass. The last two differ only in the lag of the weights, so differences of
-0.1 % between such runs are the scatter of a single run, not the operator's.
+pass. The last two differ only in the lag of the weights and in the rounding
+of the shift weights' rest volumes (``fluid.v_rest``), so differences of 0.1 %
+between such runs are the scatter of a single run, not the operator's.
 
 The temperature is not corrected: a shifted particle keeps its T, so the
 shift moves heat with the particle and sum_a m_a c_p T_a changes only through
