@@ -22,6 +22,21 @@ def run_case(name: str, *overrides: str, threads: int | None = None):
 
 
 
+def moment_matrix(sim, a):
+    """M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab over the fluid by brute force (minimum image in the unit
+    box, uniform h): the first-moment matrix of sph_core.gradient_correction."""
+    import numpy as np
+
+    from sph_core.kernel import w_and_dw_over_r
+    f = sim.fluid
+    rx = (f.x[a] - f.x + 0.5) % 1.0 - 0.5
+    ry = (f.y[a] - f.y + 0.5) % 1.0 - 0.5
+    dwr = np.array([w_and_dw_over_r(r2, sim.params.h)[1] for r2 in rx * rx + ry * ry])
+    dwr[a] = 0.0
+    return -np.array([[np.sum(f.vol * rx * rx * dwr), np.sum(f.vol * rx * ry * dwr)],
+                      [np.sum(f.vol * ry * rx * dwr), np.sum(f.vol * ry * ry * dwr)]])
+
+
 RATCHET = 1.5
 """A ratchet allows an error to grow to this many times its recorded value (tests/baselines/errors.json)."""
 

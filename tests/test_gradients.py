@@ -5,7 +5,7 @@ import pytest
 from sph_core.shifting import apply_shift
 from sph_core.simulation import Simulation
 
-from .conftest import scene
+from .conftest import moment_matrix, scene
 
 
 def _linear_pressure_force(form):
@@ -76,19 +76,6 @@ def test_corrected_divergence_is_exact_for_a_linear_velocity_on_disordered_parti
     np.testing.assert_allclose(f.drho[inside], -sim.params.rho0 * 0.8, rtol=1e-10)
 
 
-def _moment(sim, a):
-    """M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab by brute force (minimum image)."""
-    from sph_core.kernel import w_and_dw_over_r
-    f = sim.fluid
-    rx = (f.x[a] - f.x + 0.5) % 1.0 - 0.5
-    ry = (f.y[a] - f.y + 0.5) % 1.0 - 0.5
-    dwr = np.array([w_and_dw_over_r(r2, sim.params.h)[1] for r2 in rx * rx + ry * ry])
-    dwr[a] = 0.0
-    m = -np.array([[np.sum(f.vol * rx * rx * dwr), np.sum(f.vol * rx * ry * dwr)],
-                   [np.sum(f.vol * ry * rx * dwr), np.sum(f.vol * ry * ry * dwr)]])
-    return m
-
-
 def test_shifting_gradients_of_linear_fields_are_the_moment_matrix_times_the_gradient():
     """The shifting gradients sum_b V_b (phi_b - phi_a) grad W_ab of linear u, v and rho are
     M_a grad phi exactly (M_a the first-moment matrix), on a disordered lattice."""
@@ -101,7 +88,7 @@ def test_shifting_gradients_of_linear_fields_are_the_moment_matrix_times_the_gra
     sim.rates()
     out = {"u": f.gu, "v": f.gv, "rho": f.grho}
     for a in np.flatnonzero(inside)[::97]:
-        m = _moment(sim, a)
+        m = moment_matrix(sim, a)
         for name, g in grads.items():
             np.testing.assert_allclose(out[name][a], m @ np.array(g), rtol=0, atol=1e-12 + 1e-10 * np.abs(g).max())
 

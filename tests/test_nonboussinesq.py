@@ -20,7 +20,7 @@ from sph_core.simulation import Simulation
 from sph_core.timestep import stable_dt
 from sphv_common.properties import sutherland_mu
 
-from .conftest import scene
+from .conftest import moment_matrix, scene
 
 EPS = 0.6
 
@@ -371,7 +371,6 @@ def test_the_shift_reads_the_uncorrected_velocity_sums_of_the_stress_gather():
     sum_b V_b (u_b - u_a) (x) grad_a W_ab themselves, the operator the Boussinesq scenes' rates pass
     gathers (sph_core.shifting), which for a linear field is M_a grad u, about 4 % short on the lattice
     at h = 1.3 dx. The volumes are the previous evaluation's, so the field is evaluated twice in place."""
-    from sph_core.kernel import w_and_dw_over_r
     sim = Simulation(scene("cavity_nonboussinesq", "resolution=24", "fluid.epsilon=0.6"))
     f, P = sim.fluid, sim.params
     assert sim.cfg.full_stress and sim.cfg.shifting and "velocity_gradient" not in sim.passes
@@ -383,11 +382,7 @@ def test_the_shift_reads_the_uncorrected_velocity_sums_of_the_stress_gather():
     inner = np.flatnonzero((f.x > margin) & (f.x < 1 - margin) & (f.y > margin) & (f.y < 1 - margin))
     assert inner.size >= 50
     for a in inner[::7]:
-        rx, ry = f.x[a] - f.x, f.y[a] - f.y
-        dwr = np.array([w_and_dw_over_r(r2, P.h)[1] for r2 in rx * rx + ry * ry])
-        dwr[a] = 0.0
-        m = -np.array([[np.sum(f.vol * rx * rx * dwr), np.sum(f.vol * rx * ry * dwr)],
-                       [np.sum(f.vol * ry * rx * dwr), np.sum(f.vol * ry * ry * dwr)]])
+        m = moment_matrix(sim, a)      # the walls are farther than 2h, so the minimum image changes nothing
         np.testing.assert_allclose([f.gxx[a], f.gxy[a], f.gyx[a], f.gyy[a]], g.ravel(), rtol=0, atol=1e-10)
         np.testing.assert_allclose(np.r_[f.gu[a], f.gv[a]], (g @ m).ravel(), rtol=0, atol=1e-10)
         assert abs(m[0, 0] - 1.0) > 0.01               # so the two are told apart

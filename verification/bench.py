@@ -67,6 +67,7 @@ def _time_steps(sim: Simulation, steps: int) -> float:
 
 CAVITY = SCENE_DIR / "cavity_boussinesq.toml"
 """The Boussinesq cavity as shipped (issue #8): walls, buoyancy, conduction, shifting, Ra 1e5."""
+CAVITY_SETS = ["fluid.Ra=1e5"]
 LEQUERE = SCENE_DIR / "cavity_lequere.toml"
 """The non-Boussinesq cavity as shipped (issue #9): rest density, exact buoyancy, Sutherland, h per particle."""
 
@@ -98,7 +99,7 @@ def paired_cost(resolution: int, threads: int, steps: int, repeats: int) -> dict
     shared machine the throughput of one scene moves by tens of per cent between runs minutes apart, and
     two separate medians gave ratios from 1.03 to 1.87 for one code (README, issue #9's cost)."""
     numba.set_num_threads(threads)
-    sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", "fluid.Ra=1e5"])),
+    sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", *CAVITY_SETS])),
             Simulation(load_scene(LEQUERE, [f"resolution={resolution}"]))]
     for sim in sims:
         _time_steps(sim, 3)
@@ -185,7 +186,7 @@ def main(args) -> int:
     out["numba_threading_layer"] = numba.threading_layer()
     print(f"\nBoussinesq cavity as shipped (Ra 1e5, walls, buoyancy, conduction, shifting), "
           f"{args.steps} steps x {args.repeats} repeats:")
-    out["cavity"] = _scene_rows(CAVITY, ["fluid.Ra=1e5"], sizes, threads, args)
+    out["cavity"] = _scene_rows(CAVITY, CAVITY_SETS, sizes, threads, args)
     print(f"\nnon-Boussinesq cavity as shipped (the Le Quere scene: epsilon 0.6, Sutherland, h per particle; "
           f"from its start at T0), {args.steps} steps x {args.repeats} repeats, and its step's cost over the "
           f"Boussinesq cavity's (issue #9 goal: at most 1.5):")
