@@ -37,6 +37,25 @@ def corrected(gx, gy, mxx, mxy, myy):
     return (myy * gx - mxy * gy) / det, (mxx * gy - mxy * gx) / det
 
 
+def gradient_weights(gx: str = "gsx", gy: str = "gsy") -> str:
+    """Pair source of the weights V_b grad_a W_ab = V_b r_ab (dW/dr)/r, named ``gx``, ``gy``."""
+    return f"{gx} = s_vol[b] * rx * dwr\n{gy} = s_vol[b] * ry * dwr\n"
+
+
+def velocity_sums(acc, gx: str = "gsx", gy: str = "gsy", u: str = "u", v: str = "v") -> str:
+    """Pair source of the uncorrected velocity-gradient sums S = sum_b V_b (u_b - u_a) (x) grad_a W_ab.
+
+    ``acc`` names the accumulators (S_xx, S_xy, S_yx, S_yy), S_ij the sum for d_j u_i; ``gx``, ``gy``
+    the weights of :func:`gradient_weights`; ``u``, ``v`` the neighbour's velocity fields (a wall's
+    ghost velocity ``ud``, ``vd``). The corrected gradient is M_a^-1 applied to each row
+    (:func:`corrected`); the continuity divergence, the compressible stress and the shift's
+    velocity correction all gather S this way.
+    """
+    xx, xy, yx, yy = acc
+    return (f"du = s_{u}[b] - d_u\ndv = s_{v}[b] - d_v\n"
+            f"{xx} += du * {gx}\n{xy} += du * {gy}\n{yx} += dv * {gx}\n{yy} += dv * {gy}\n")
+
+
 def moment_terms(stage):
     """The moment matrix M_a as a term of a pass (shared by the corrected pressure gradient and divergence)."""
     from .assembly import Term

@@ -140,38 +140,30 @@ def terms(cfg, stage):
     unequal = cfg.variable_density and stage == "density"
     vb, sigma, sigma_doc, label = (("s_vol[b] * ", "1.0", "", ", unequal volumes") if unequal
                                    else ("", "s", " sigma_a", ""))
+    # (flag, name, accumulator prefix, factor array, tensor weight and its doc, scalar sum and its doc, imports)
+    kinds = [(cfg.renorm_viscosity, "viscosity", "mv", "t_lam_v", f"{vb}dwr / r2 if r2 > 0.0 else 0.0",
+              "(dW/dr)/r", f"mv += {vb}r2 * dwr", "r^2 (dW/dr)/r", {}),
+             (cfg.renorm_conduction, "conduction", "mc", "t_lam_c", f"{vb}dwr / (r2 + ETA2 * hab * hab)",
+              "F_ab", f"mc += {vb}r2 * r2 * dwr / (r2 + ETA2 * hab * hab)", "r^2 F_ab",
+              {"sph_core.effects.conduction": "ETA2"})]
+    vol = "V_b " if unequal else ""
     out = []
-    if cfg.tensor_laplacian:
-        names = ("40", "31", "22", "13", "04")
-        if cfg.renorm_viscosity:
-            pair = _moments("mv", f"{vb}dwr / r2 if r2 > 0.0 else 0.0")
-            out.append(Term(f"Laplacian tensor, viscosity{label}", stage,
-                            f"C_a from S_pq = -sum_b {'V_b ' if unequal else ''}(dW/dr)/r r_x^p r_y^q / r^2",
-                            acc={f"mv{k}": "0.0" for k in names}, pair={"fluid": pair, "walls": pair},
-                            finish=f"t_lam_v[a, 0], t_lam_v[a, 1], t_lam_v[a, 2] = tensor_factor({sigma}, "
-                                   + ", ".join(f"mv{k}" for k in names) + ")",
-                            imports={"sph_core.laplacian": "tensor_factor"}))
-        if cfg.renorm_conduction:
-            pair = _moments("mc", f"{vb}dwr / (r2 + ETA2 * hab * hab)")
-            out.append(Term(f"Laplacian tensor, conduction{label}", stage,
-                            f"C_a from S_pq = -sum_b {'V_b ' if unequal else ''}F_ab r_x^p r_y^q / r^2",
-                            acc={f"mc{k}": "0.0" for k in names}, pair={"fluid": pair, "walls": pair},
-                            finish=f"t_lam_c[a, 0], t_lam_c[a, 1], t_lam_c[a, 2] = tensor_factor({sigma}, "
-                                   + ", ".join(f"mc{k}" for k in names) + ")",
-                            imports={"sph_core.laplacian": "tensor_factor", "sph_core.effects.conduction": "ETA2"}))
-        return [replace(KERNEL_SUM, stage=stage)] + out if out else []
-    if cfg.renorm_viscosity:
-        pair = f"mv += {vb}r2 * dwr"
-        out.append(Term(f"Laplacian factor, viscosity{label}", stage,
-                        f"lambda_a = -2{sigma_doc} / sum_b {'V_b ' if unequal else ''}r^2 (dW/dr)/r",
-                        acc={"mv": "0.0"}, pair={"fluid": pair, "walls": pair},
-                        finish=f"t_lam_v[a] = laplacian_factor({sigma}, mv)",
-                        imports={"sph_core.laplacian": "laplacian_factor"}))
-    if cfg.renorm_conduction:
-        pair = f"mc += {vb}r2 * r2 * dwr / (r2 + ETA2 * hab * hab)"
-        out.append(Term(f"Laplacian factor, conduction{label}", stage,
-                        f"lambda_a = -2{sigma_doc} / sum_b {'V_b ' if unequal else ''}r^2 F_ab",
-                        acc={"mc": "0.0"}, pair={"fluid": pair, "walls": pair},
-                        finish=f"t_lam_c[a] = laplacian_factor({sigma}, mc)",
-                        imports={"sph_core.laplacian": "laplacian_factor", "sph_core.effects.conduction": "ETA2"}))
+    for on, name, pre, target, weight, weight_doc, pair, pair_doc, extra in kinds:
+        if not on:
+            continue
+        if cfg.tensor_laplacian:
+            names = ("40", "31", "22", "13", "04")
+            tensor = _moments(pre, weight)
+            out.append(Term(f"Laplacian tensor, {name}{label}", stage,
+                            f"C_a from S_pq = -sum_b {vol}{weight_doc} r_x^p r_y^q / r^2",
+                            acc={f"{pre}{k}": "0.0" for k in names}, pair={"fluid": tensor, "walls": tensor},
+                            finish=f"{target}[a, 0], {target}[a, 1], {target}[a, 2] = tensor_factor({sigma}, "
+                                   + ", ".join(f"{pre}{k}" for k in names) + ")",
+                            imports={"sph_core.laplacian": "tensor_factor", **extra}))
+        else:
+            out.append(Term(f"Laplacian factor, {name}{label}", stage,
+                            f"lambda_a = -2{sigma_doc} / sum_b {vol}{pair_doc}",
+                            acc={pre: "0.0"}, pair={"fluid": pair, "walls": pair},
+                            finish=f"{target}[a] = laplacian_factor({sigma}, {pre})",
+                            imports={"sph_core.laplacian": "laplacian_factor", **extra}))
     return [replace(KERNEL_SUM, stage=stage)] + out if out else []

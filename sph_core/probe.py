@@ -23,6 +23,19 @@ from .effects.walls import mls_linear
 from .kernel import w
 
 
+@njit(inline="always", cache=True, fastmath=FASTMATH)
+def _offset(xi, yi, xf, yf, hf, grid, ipx, ipy):
+    """r_f = x_f - x_p to the nearest periodic image of the source (``grid[6:8]`` the periods, ``ipx``,
+    ``ipy`` their inverses, 0 on a closed axis) and the kernel weight W(|r_f|, h_f).
+
+    The image is taken as x_f + L rint((x_p - x_f) / L) - x_p, not as -``neighbours.minimum_image``
+    of x_p - x_f: the same number in exact arithmetic, but rounded differently, and the wall
+    condition's fits (every SPH record) were computed with this form."""
+    rx = (xf + grid[6] * np.rint((xi - xf) * ipx)) - xi
+    ry = (yf + grid[7] * np.rint((yi - yf) * ipy)) - yi
+    return rx, ry, w(rx * rx + ry * ry, hf)
+
+
 @njit(parallel=True, cache=True, fastmath=FASTMATH)
 def mls_fit(px, py, nbr, cnt, x, y, hs, fields, fallback, geom, out):
     """out[k, i] = linear MLS value of ``fields[k]`` at point i (``fallback[k, i]`` with no neighbour).
@@ -46,10 +59,7 @@ def mls_fit(px, py, nbr, cnt, x, y, hs, fields, fallback, geom, out):
         fy = np.zeros(nf)
         for j in range(cnt[i]):
             f = nbr[i, j]
-            rx = (x[f] + grid[6] * np.rint((xi - x[f]) * ipx)) - xi
-            ry = (y[f] + grid[7] * np.rint((yi - y[f]) * ipy)) - yi
-            hf = h if hs is None else hs[f]
-            wf = w(rx * rx + ry * ry, hf)
+            rx, ry, wf = _offset(xi, yi, x[f], y[f], h if hs is None else hs[f], grid, ipx, ipy)
             m0 += wf
             mx += wf * rx
             my += wf * ry
@@ -145,10 +155,7 @@ def mls_quadratic(px, py, normal, lists, x, y, hs, fields, fallback, geom, out):
             rhs[:, :] = 0.0
             for j in range(cnt[i]):
                 f = nbr[i, j]
-                rx = (x[f] + grid[6] * np.rint((xi - x[f]) * ipx)) - xi
-                ry = (y[f] + grid[7] * np.rint((yi - y[f]) * ipy)) - yi
-                hf = h if hs is None else hs[f]
-                wf = w(rx * rx + ry * ry, hf)
+                rx, ry, wf = _offset(xi, yi, x[f], y[f], h if hs is None else hs[f], grid, ipx, ipy)
                 X = rx * inv_h
                 Y = ry * inv_h
                 q[0] = 1.0

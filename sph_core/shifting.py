@@ -86,6 +86,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from .gradient_correction import gradient_weights, velocity_sums
+
 R = 0.2
 N_EXP = 4
 CAP = 0.1
@@ -132,15 +134,14 @@ def terms(cfg):
     from .assembly import Term
     if not cfg.shifting:
         return []
-    grad = "gsx = s_vol[b] * rx * dwr\ngsy = s_vol[b] * ry * dwr\n"
+    grad = gradient_weights()
     weight = "sw = shift_weight(wab, prm_inv_w_dx)\nc0x += sw * rx * dwr\nc0y += sw * ry * dwr\n"
     acc = ["c0x", "c0y"]
     finish = "t_gc[a, 0] = prm_v_lat * c0x\nt_gc[a, 1] = prm_v_lat * c0y\n"
     if cfg.full_stress:         # grad u, grad v: the sums the compressible stress gathers (docstring)
         pair = weight + (grad if not cfg.summation else "")
     else:
-        pair = grad + weight + ("du = s_u[b] - d_u\ndv = s_v[b] - d_v\n"
-                                "g00 += du * gsx\ng01 += du * gsy\ng10 += dv * gsx\ng11 += dv * gsy\n")
+        pair = grad + weight + velocity_sums(("g00", "g01", "g10", "g11"))
         acc += ["g00", "g01", "g10", "g11"]
         finish += "t_gu[a, 0] = g00\nt_gu[a, 1] = g01\nt_gv[a, 0] = g10\nt_gv[a, 1] = g11\n"
     if not cfg.summation:

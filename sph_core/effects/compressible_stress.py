@@ -72,6 +72,7 @@ at h = 1.3 dx), as the pressure term does (``tests/test_nonboussinesq.py``).
 import numpy as np
 from numba import njit
 
+from ..gradient_correction import gradient_weights, velocity_sums
 from ..probe import mls_fit
 
 
@@ -82,16 +83,7 @@ def stress(eta, gxx, gxy, gyx, gyy):
     return eta * (gxx - third), eta * gyx, eta * gxy, eta * (gyy - third)
 
 
-GRADIENT = """
-gsx = s_vol[b] * rx * dwr
-gsy = s_vol[b] * ry * dwr
-du = s_u[b] - d_u
-dv = s_v[b] - d_v
-gxx += du * gsx
-gxy += du * gsy
-gyx += dv * gsx
-gyy += dv * gsy
-"""
+GRADIENT = "\n" + gradient_weights() + velocity_sums(("gxx", "gxy", "gyx", "gyy"))
 
 FINISH = """
 cxx, cxy = corrected(gxx, gxy, mxx, mxy, myy)

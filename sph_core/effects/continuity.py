@@ -27,6 +27,8 @@ sum reads a uniform strain as a compression (the rates pass assembles it;
 """
 from numba import njit
 
+from ..gradient_correction import gradient_weights, velocity_sums
+
 
 @njit(inline="always", cache=True)
 def continuity_pair(rho_a, rho_b, vb, du, dv, rx, ry, dwr, delta_hc0):
@@ -44,17 +46,8 @@ def density_diffusion_pair(rho_a, rho_b, vb, dwr, delta_hc0):
 PLAIN = ("dr += continuity_pair(d_rho, s_rho[b], s_vol[b], d_u - s_{u}[b], d_v - s_{v}[b], rx, ry, dwr, "
          "prm_delta_hc0)")
 
-CORRECTED = """
-dr += density_diffusion_pair(d_rho, s_rho[b], s_vol[b], dwr, prm_delta_hc0)
-gx = s_vol[b] * rx * dwr
-gy = s_vol[b] * ry * dwr
-du = s_{u}[b] - d_u
-dv = s_{v}[b] - d_v
-g00 += du * gx
-g01 += du * gy
-g10 += dv * gx
-g11 += dv * gy
-"""
+CORRECTED = ("\ndr += density_diffusion_pair(d_rho, s_rho[b], s_vol[b], dwr, prm_delta_hc0)\n"
+             + gradient_weights("gx", "gy") + velocity_sums(("g00", "g01", "g10", "g11"), "gx", "gy", "{u}", "{v}"))
 
 CORRECTED_FINISH = """
 dudx, _ = corrected(g00, g01, mxx, mxy, myy)
