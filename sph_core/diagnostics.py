@@ -265,16 +265,22 @@ def cavity(sim, averaged: bool = False) -> dict:
     }
 
 
+def neighbour_counts(sim) -> dict:
+    """Fluid and wall neighbours of each fluid particle in the last neighbour search: min, mean, max."""
+    n = sim.fluid.n
+    counts = sim.fluid_nbrs.cnt[:n] + (sim.wall_nbrs.cnt[:n] if sim.wall_nbrs is not None else 0)
+    return {"min": int(counts.min()), "mean": float(counts.mean()), "max": int(counts.max())}
+
+
 def variable_density(sim) -> dict:
     """The checks of a rest density that follows temperature (:mod:`.effects.variable_density`):
     ``p_th_ratio``, ``max_density_error``
     max |rho_a / rho*_a - 1|, the neighbour counts (fluid and wall neighbours of each fluid
     particle: min, mean, max) and ``mass_drift`` |sum m - M0| / M0 (M0 the masses set at t = 0)."""
     f = sim.fluid
-    counts = sim.fluid_nbrs.cnt[:f.n] + (sim.wall_nbrs.cnt[:f.n] if sim.wall_nbrs is not None else 0)
     return {"p_th_ratio": sim.p_th_ratio,
             "max_density_error": float(np.max(monitors.density_error(sim)[0])),
-            "neighbours": {"min": int(counts.min()), "mean": float(counts.mean()), "max": int(counts.max())},
+            "neighbours": neighbour_counts(sim),
             "mass_drift": abs(float(np.sum(f.m)) - sim.initial_mass) / sim.initial_mass}
 
 

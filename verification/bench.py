@@ -10,7 +10,8 @@ cavity as shipped follows at the same sizes (its pairs: fluid-fluid only), then 
 cavity as shipped with its cost over the Boussinesq one, from blocks of steps of the two
 timed alternately in one process (:func:`paired_cost`). The per-effect cost
 is the median time per particle-step of scene variants that add one effect
-at a time. Where PySPH is importable (or ``--pysph-python`` names an
+at a time. ``--developed T`` measures only the non-Boussinesq cost, after both cavities ran to buoyant time T
+(:func:`developed_cost`). Where PySPH is importable (or ``--pysph-python`` names an
 interpreter that has it), its own Taylor-Green example runs beside ours with
 the same particle counts, thread counts and h/dx, and the ratio is printed.
 """
@@ -92,21 +93,37 @@ def measure(resolution: int, threads: int, steps: int, repeats: int, extra=(), s
             "pair_interactions_per_s": pairs * steps / med, "setup_and_jit_s": first}
 
 
-def paired_cost(resolution: int, threads: int, steps: int, repeats: int) -> dict:
+def paired_cost(resolution: int, threads: int, steps: int, repeats: int, developed: float = 0.0,
+                sets=()) -> dict:
     """The non-Boussinesq cavity's step over the Boussinesq cavity's, both as shipped at ``resolution``
     per side, timed in alternating blocks of ``steps`` steps within one process (after a warm-up of each),
     so that both see the machine in the same state: the median of the ``repeats`` block ratios. On this
     shared machine the throughput of one scene moves by tens of per cent between runs minutes apart, and
-    two separate medians gave ratios from 1.03 to 1.87 for one code (README, issue #9's cost)."""
+    two separate medians gave ratios from 1.03 to 1.87 for one code (README, issue #9's cost).
+
+    ``developed``: first advance both to this buoyant time (untimed), so that the blocks time a developed
+    flow rather than the start, where every particle has the lattice's h and neighbours; ``sets``:
+    overrides applied to both scenes (e.g. ``fluid.Ra=1e4``, where the shipped Le Quere scene at Ra 1e6
+    does not develop at 100 per side: it stops on the density monitor at t = 4.6). The neighbour counts
+    (fluid and wall neighbours of each fluid particle) of both are returned as they were at the end of
+    the timed blocks.
+    """
+    from sph_core.diagnostics import neighbour_counts
     numba.set_num_threads(threads)
-    sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", *CAVITY_SETS])),
-            Simulation(load_scene(LEQUERE, [f"resolution={resolution}"]))]
+    sims = [Simulation(load_scene(CAVITY, [f"resolution={resolution}", *CAVITY_SETS, *sets])),
+            Simulation(load_scene(LEQUERE, [f"resolution={resolution}", *sets]))]
     for sim in sims:
         _time_steps(sim, 3)
+        while sim.t < developed:
+            kick_drift_kick(sim, stable_dt(sim))
+    t_from = [sim.t for sim in sims]
     pairs = [(_time_steps(sims[0], steps), _time_steps(sims[1], steps)) for _ in range(repeats)]
     ratios = [n / b for b, n in pairs]
+    counts = [neighbour_counts(sim) for sim in sims]
     return {"resolution": resolution, "threads": threads, "steps": steps, "repeats": repeats,
-            "ratios": ratios, "cost_over_boussinesq": statistics.median(ratios)}
+            "developed": developed, "sets": list(sets), "timed_from_t": t_from,
+            "ratios": ratios, "cost_over_boussinesq": statistics.median(ratios),
+            "neighbours": {"boussinesq": counts[0], "nonboussinesq": counts[1]}}
 
 
 def _pysph_python(explicit: str | None) -> str | None:
@@ -162,10 +179,42 @@ def _scene_rows(scene_file, extra, sizes, threads, args, cost: bool = False) -> 
     return rows
 
 
+def developed_cost(args, sizes, threads) -> dict:
+    """``--developed T``: only the non-Boussinesq step's cost over the Boussinesq step's
+    (:func:`paired_cost`), each pair of cavities first advanced to buoyant time T (``--cavity-set``
+    overrides on both), with the neighbour counts the cost follows."""
+    print(f"sphv bench: the non-Boussinesq cavity's step over the Boussinesq cavity's after both ran to "
+          f"t = {args.developed:g}{' with ' + ' '.join(args.cavity_sets) if args.cavity_sets else ''} "
+          f"(untimed), in alternating blocks of {args.steps} steps (issue #9 goal: at most 1.5); "
+          f"machine cores {numba.config.NUMBA_NUM_THREADS}")
+    rows = []
+    for n in sizes:
+        res = int(round(math.sqrt(n)))
+        for t in threads:
+            if t > numba.config.NUMBA_NUM_THREADS:
+                continue
+            paired = paired_cost(res, t, args.steps, max(args.repeats, 9), args.developed, args.cavity_sets)
+            q1, _, q3 = statistics.quantiles(paired["ratios"], n=4)
+            nb = paired["neighbours"]
+            print(f"{res * res:>10} particles, {t} threads: x{paired['cost_over_boussinesq']:.2f} (quartiles "
+                  f"{q1:.2f}-{q3:.2f}, {len(paired['ratios'])} paired blocks); neighbours min/mean/max "
+                  f"{nb['boussinesq']['min']}/{nb['boussinesq']['mean']:.1f}/{nb['boussinesq']['max']} (Boussinesq), "
+                  f"{nb['nonboussinesq']['min']}/{nb['nonboussinesq']['mean']:.1f}/{nb['nonboussinesq']['max']} "
+                  f"(non-Boussinesq)")
+            rows.append(paired)
+    return {"numba_threading_layer": numba.threading_layer(), "developed_cost": rows}
+
+
 def main(args) -> int:
     BASE_OVERRIDES[:] = args.overrides
     sizes = [int(s) for s in args.sizes.split(",")]
     threads = [int(t) for t in args.threads.split(",")]
+    if args.developed > 0.0:
+        out = developed_cost(args, sizes, threads)
+        if args.json:
+            from sphv_common.atomic import write_json_atomic
+            write_json_atomic(args.json, out)
+        return 0
     out = {"numba_threading_layer": None, "throughput": [], "per_effect": []}
     probe = load_scene(SCENE, args.overrides)
     print(f"sphv bench: Taylor-Green scene (h/dx = {probe['numerics']['h_over_dx']}, "

@@ -11,6 +11,7 @@ and exits 128 + the signal number (130, 143).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -53,6 +54,17 @@ def _counts(minimum: int):
                 f"expected comma-separated integers >= {minimum}, got {text!r}") from None
         return text
     return parse
+
+
+def _time(text: str) -> float:
+    """argparse type: a finite time >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = None
+    if value is None or not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"expected a finite time >= 0, got {text!r}")
+    return value
 
 
 def _add_run(sub):
@@ -145,13 +157,16 @@ def _add_bench(sub):
     p.add_argument("--against", default=None, metavar="DIR",
                    help="another checkout (e.g. a git worktree of an older commit): only time this one against it, "
                         "in alternating blocks of --steps steps (at least 9 pairs), and print the throughput ratios")
+    p.add_argument("--developed", type=_time, default=0.0, metavar="T",
+                   help="only the non-Boussinesq step's cost over the Boussinesq step's, both cavities first "
+                        "advanced to buoyant time T (untimed), with their neighbour counts")
+    p.add_argument("--cavity-set", dest="cavity_sets", action="append", default=[], metavar="KEY=VALUE",
+                   help="with --developed: override a key of both cavity scenes, e.g. fluid.Ra=1e4")
     p.set_defaults(func=_cmd_bench)
 
 
 def _cmd_bench(args) -> int:
     """Check what bench would otherwise find out part-way (a size too large, an unwritable --json), then run it."""
-    import math
-
     from sphv_common.atomic import ensure_writable_dir
     from sphv_common.scene import load_scene
 
@@ -166,6 +181,10 @@ def _cmd_bench(args) -> int:
             if err.key != "resolution":
                 raise
             raise SceneError("--sizes", f"{n} particles: {str(err).split(': ', 1)[1]}") from None
+    if args.cavity_sets and not args.developed:
+        raise SceneError("--cavity-set", "applies only with --developed T (T > 0)")
+    for scene_file in (bench.CAVITY, bench.LEQUERE) if args.developed else ():
+        load_scene(scene_file, args.cavity_sets)           # a bad --cavity-set key: its SceneError
     if args.json:
         ensure_writable_dir(Path(args.json).resolve().parent, "--json")
     if args.against is not None:
