@@ -20,6 +20,8 @@ from sph_core.simulation import Simulation
 from sph_core.timestep import stable_dt
 from sphv_common.properties import sutherland_mu
 
+from verification.stratified_rest import STRATIFIED
+
 from .conftest import moment_matrix, scene
 
 EPS = 0.6
@@ -186,12 +188,6 @@ def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
     assert abs(sum(diagnostics.wall_heat_now(sim).values()) - rate) > 1e-9
 
 
-STRATIFIED = ("domain.left.thermal='adiabatic'", "domain.right.thermal='adiabatic'",
-              "domain.bottom.thermal='fixed'", "domain.bottom.temperature=-0.5",
-              "domain.top.thermal='fixed'", "domain.top.temperature=0.5",
-              "initial.temperature_profile='conduction'", "initial.kind='hydrostatic'")
-"""The cavity heated from above (hot top, cold bottom, adiabatic sides) from its conduction state: a
-stable stratification along gravity, whose exact solution is rest."""
 
 
 def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
@@ -318,7 +314,12 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
                    "side the largest speed passes 0.03 U_b by t = 2 and the run diverges by t = 15; at 40 per side "
                    "0.018 U_b at t = 20); numerics.pressure_gradient = 'corrected' holds 3.1e-3 (20 per side) and "
                    "3.5e-4 U_b (40 per side) at t = 20, but with it the epsilon = 0.6 cavity at Ra 1e5 stops on "
-                   "the density monitor at t = 4.8 (50 per side)")
+                   "the density monitor at t = 4.8 (50 per side). Measured 2026-12-25 (20 per side): even without "
+                   "shifting the first rows on the side walls at y = 0.43 speed up from 8.7e-4 (t = 0.5) to 1.5e-2 "
+                   "U_b (t = 1), about e^(5.7 t), where the start's dynamic pressure has its minimum (-0.047 rho0 "
+                   "U_b^2): a tensile instability of the conservative form under negative pressure; a background "
+                   "pressure of 0.0006 rho0 c0^2, enough to make p positive, removes it (1.0e-3 at t = 1.2), but "
+                   "with the shift the run still blows up near t = 14 (python -m verification.stratified_rest)")
 def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
     """Must-show 4: max |u| <= 1e-3 U_b after 20 buoyant time units from the stratified start."""
     sim = _cavity(*STRATIFIED, "fluid.properties='constant'", resolution=20)
