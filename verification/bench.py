@@ -161,22 +161,31 @@ def _scene_rows(scene_file, extra, sizes, threads, args, cost: bool = False) -> 
     """:func:`measure` a shipped scene at every size and thread count, printing a row for each; with
     ``cost``, also the non-Boussinesq step's cost over the Boussinesq step's (:func:`paired_cost`)."""
     rows = []
-    for n in sizes:
-        res = int(round(math.sqrt(n)))
-        for t in threads:
-            if t > numba.config.NUMBA_NUM_THREADS:
-                continue
-            m = measure(res, t, args.steps, args.repeats, extra, scene_file=scene_file)
-            note = ""
-            if cost:                    # from alternating blocks, not from the two scenes' row medians
-                paired = paired_cost(res, t, args.steps, max(args.repeats, 9))
-                m["cost_over_boussinesq"], m["cost_ratios"] = paired["cost_over_boussinesq"], paired["ratios"]
-                q1, _, q3 = statistics.quantiles(paired["ratios"], n=4)
-                note = f"   x{m['cost_over_boussinesq']:.2f} (quartiles {q1:.2f}-{q3:.2f}, {len(paired['ratios'])} paired blocks)"
-            rows.append(m)
-            print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
-                  f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}{note}")
+    for res, t in _runnable(sizes, threads):
+        m = measure(res, t, args.steps, args.repeats, extra, scene_file=scene_file)
+        note = ""
+        if cost:                    # from alternating blocks, not from the two scenes' row medians
+            paired = paired_cost(res, t, args.steps, max(args.repeats, 9))
+            m["cost_over_boussinesq"], m["cost_ratios"] = paired["cost_over_boussinesq"], paired["ratios"]
+            note = "   " + _cost_note(paired)
+        rows.append(m)
+        print(f"{m['particles']:>10} {t:>7} {m['particle_steps_per_s']:>17.3e} "
+              f"{m['pair_interactions_per_s']:>12.3e} {m['pairs_per_particle']:>5.1f} {m['setup_and_jit_s']:>12.2f}{note}")
     return rows
+
+
+def _runnable(sizes, threads):
+    """(particles per side, threads) for every size and every thread count this machine has."""
+    for n in sizes:
+        for t in threads:
+            if t <= numba.config.NUMBA_NUM_THREADS:
+                yield int(round(math.sqrt(n))), t
+
+
+def _cost_note(paired: dict) -> str:
+    """``x1.41 (quartiles 1.33-1.52, 9 paired blocks)`` from :func:`paired_cost`'s result."""
+    q1, _, q3 = statistics.quantiles(paired["ratios"], n=4)
+    return f"x{paired['cost_over_boussinesq']:.2f} (quartiles {q1:.2f}-{q3:.2f}, {len(paired['ratios'])} paired blocks)"
 
 
 def developed_cost(args, sizes, threads) -> dict:
@@ -188,20 +197,14 @@ def developed_cost(args, sizes, threads) -> dict:
           f"(untimed), in alternating blocks of {args.steps} steps (issue #9 goal: at most 1.5); "
           f"machine cores {numba.config.NUMBA_NUM_THREADS}")
     rows = []
-    for n in sizes:
-        res = int(round(math.sqrt(n)))
-        for t in threads:
-            if t > numba.config.NUMBA_NUM_THREADS:
-                continue
-            paired = paired_cost(res, t, args.steps, max(args.repeats, 9), args.developed, args.cavity_sets)
-            q1, _, q3 = statistics.quantiles(paired["ratios"], n=4)
-            nb = paired["neighbours"]
-            print(f"{res * res:>10} particles, {t} threads: x{paired['cost_over_boussinesq']:.2f} (quartiles "
-                  f"{q1:.2f}-{q3:.2f}, {len(paired['ratios'])} paired blocks); neighbours min/mean/max "
-                  f"{nb['boussinesq']['min']}/{nb['boussinesq']['mean']:.1f}/{nb['boussinesq']['max']} (Boussinesq), "
-                  f"{nb['nonboussinesq']['min']}/{nb['nonboussinesq']['mean']:.1f}/{nb['nonboussinesq']['max']} "
-                  f"(non-Boussinesq)")
-            rows.append(paired)
+    for res, t in _runnable(sizes, threads):
+        paired = paired_cost(res, t, args.steps, max(args.repeats, 9), args.developed, args.cavity_sets)
+        nb = paired["neighbours"]
+        print(f"{res * res:>10} particles, {t} threads: {_cost_note(paired)}; neighbours min/mean/max "
+              f"{nb['boussinesq']['min']}/{nb['boussinesq']['mean']:.1f}/{nb['boussinesq']['max']} (Boussinesq), "
+              f"{nb['nonboussinesq']['min']}/{nb['nonboussinesq']['mean']:.1f}/{nb['nonboussinesq']['max']} "
+              f"(non-Boussinesq)")
+        rows.append(paired)
     return {"numba_threading_layer": numba.threading_layer(), "developed_cost": rows}
 
 
