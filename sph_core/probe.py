@@ -29,8 +29,8 @@ def _offset(xi, yi, xf, yf, hf, grid, ipx, ipy):
     ``ipy`` their inverses, 0 on a closed axis) and the kernel weight W(|r_f|, h_f).
 
     The image is taken as x_f + L rint((x_p - x_f) / L) - x_p, not as -``neighbours.minimum_image``
-    of x_p - x_f: the same number in exact arithmetic, but rounded differently, and the wall
-    condition's fits (every SPH record) were computed with this form."""
+    of x_p - x_f: the same number in exact arithmetic, but not the same operations, so it may round
+    differently, and the wall condition's fits (every SPH record) were computed with this form."""
     rx = (xf + grid[6] * np.rint((xi - xf) * ipx)) - xi
     ry = (yf + grid[7] * np.rint((yi - yf) * ipy)) - yi
     return rx, ry, w(rx * rx + ry * ry, hf)
