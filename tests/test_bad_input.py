@@ -73,6 +73,7 @@ CASES = [
     ("type-developed", lambda d: ["bench", "--developed", "-1"], "--developed"),
     ("cavity-set-alone", lambda d: ["bench", "--cavity-set", "fluid.Ra=1e4"], "--cavity-set"),
     ("unknown-cavity-set", lambda d: ["bench", "--developed", "1", "--cavity-set", "fluid.Rb=1e4"], "fluid.Rb"),
+    ("developed-against", lambda d: ["bench", "--developed", "1", "--against", str(d)], "--developed"),
     ("type-verify-threads", lambda d: ["verify", "--threads", "0"], "--threads"),
     ("type-grid", lambda d: ["reference", BOUS, "--grid", "abc"], "reference.grid"),
     ("set-syntax", lambda d: ["run", COND, "--set", "novalue"], "novalue"),

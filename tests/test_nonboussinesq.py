@@ -188,8 +188,6 @@ def test_the_sampled_wall_heat_is_the_heat_the_step_applied():
     assert abs(sum(diagnostics.wall_heat_now(sim).values()) - rate) > 1e-9
 
 
-
-
 def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
     """From the conduction state theta = y - 1/2 at epsilon = 0.6 (T* from 0.4 to 1.6) each particle starts at
     its rest density plus the pressure that balances its buoyancy: dp/ds = rho* b . g_hat with depth s = 1 - y,
@@ -315,7 +313,7 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
                    "0.018 U_b at t = 20); numerics.pressure_gradient = 'corrected' holds 3.1e-3 (20 per side) and "
                    "3.5e-4 U_b (40 per side) at t = 20, but with it the epsilon = 0.6 cavity at Ra 1e5 stops on "
                    "the density monitor at t = 4.8 (50 per side). Measured 2026-12-25 (20 per side): even without "
-                   "shifting the first rows on the side walls at y = 0.43 speed up from 8.7e-4 (t = 0.5) to 1.5e-2 "
+                   "shifting the first rows on the side walls at y = 0.375-0.425 speed up from 8.7e-4 (t = 0.5) to 1.5e-2 "
                    "U_b (t = 1), about e^(5.7 t), where the start's dynamic pressure has its minimum (-0.047 rho0 "
                    "U_b^2): a tensile instability of the conservative form under negative pressure; a background "
                    "pressure of 0.0006 rho0 c0^2, enough to make p positive, removes it (1.0e-3 at t = 1.2), but "

@@ -183,6 +183,8 @@ def _cmd_bench(args) -> int:
             raise SceneError("--sizes", f"{n} particles: {str(err).split(': ', 1)[1]}") from None
     if args.cavity_sets and not args.developed:
         raise SceneError("--cavity-set", "applies only with --developed T (T > 0)")
+    if args.developed and args.against is not None:
+        raise SceneError("--developed", "not with --against (that times the Taylor-Green scene only)")
     for scene_file in (bench.CAVITY, bench.LEQUERE) if args.developed else ():
         load_scene(scene_file, args.cavity_sets)           # a bad --cavity-set key: its SceneError
     if args.json:
