@@ -20,6 +20,7 @@ from sph_core.simulation import Simulation
 from sph_core.timestep import stable_dt
 from sphv_common.properties import sutherland_mu
 
+from verification import stratified_rest
 from verification.stratified_rest import STRATIFIED
 
 from .conftest import moment_matrix, scene
@@ -319,8 +320,9 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
                    "pressure of 0.0006 rho0 c0^2, enough to make p positive, removes it (1.0e-3 at t = 1.2), but "
                    "with the shift the run still blows up near t = 14 (python -m verification.stratified_rest)")
 def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
-    """Must-show 4: max |u| <= 1e-3 U_b after 20 buoyant time units from the stratified start."""
-    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", resolution=20)
+    """Must-show 4: max |u| <= 1e-3 U_b after 20 buoyant time units from the stratified start (the scene
+    ``python -m verification.stratified_rest`` steps and watches)."""
+    sim = stratified_rest.simulation(20)
     f = sim.fluid
     while sim.t < 20.0:
         kick_drift_kick(sim, stable_dt(sim))

@@ -13,7 +13,7 @@ every ``--every`` time units, the largest particle speed in U_b with its positio
 speed. ``--set`` overrides any scene key (e.g. ``numerics.shifting=none``,
 ``numerics.background_pressure=0.0006``). It stops early once the largest speed passes 1 U_b.
 
-Measured with it on 2026-12-25 (20 per side, 1 thread, beside a 2-thread run; each under a minute):
+Measured with it on 2026-12-25 (20 per side, 1 thread, beside a 2-thread run; a few minutes at most each):
 the start's p has its minimum, -0.047 rho0 U_b^2, at y = 0.375-0.425. With ``--set numerics.shifting=none``
 the largest speed is 8.7e-4 at t = 0.5 (on the side walls' first row, y = 0.375) and 1.5e-2 at t = 1
 (y = 0.425), where that minimum is; adding ``--set numerics.background_pressure=0.0006`` (p + p_b > 0
