@@ -59,6 +59,7 @@ class Config:
     variable_density: bool = False
     variable_properties: bool = False
     full_stress: bool = False
+    rest_volume_density: bool = False
 
     @classmethod
     def of(cls, scene: dict, has_walls: bool) -> "Config":
@@ -80,6 +81,7 @@ class Config:
             tensor_laplacian=renorm and num["laplacian"] == "tensor",
             full_stress=(moving and "viscosity" in eff and "buoyancy_nonboussinesq" in eff
                          and num["viscous_stress"] == "full"),
+            rest_volume_density=("buoyancy_nonboussinesq" in eff and num["density_weights"] == "rest_volume"),
         )
 
 

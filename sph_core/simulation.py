@@ -325,16 +325,24 @@ class Simulation:
         rest density plus the buoyant hydrostatic pressure (``initial.kind = "hydrostatic"``). P, and with
         it rho* and the dummies' rest density, follows the masses, so the update is repeated until the
         masses change by less than ``tolerance`` (relative; each pass removes about 70 % of the
-        remaining change: 20 passes from the lattice's masses at epsilon = 0.6)."""
+        remaining change: 20 passes from the lattice's masses at epsilon = 0.6).
+
+        With ``numerics.density_weights = "rest_volume"`` rho_a = rho*_a V_lat (sum_f v*_f W_af + sum_d W_ad)
+        and v*_f = m_f / (rho*_f V_lat) (:mod:`.effects.continuity`): a neighbour's mass enters through
+        its rest volume, so each pass scales the masses instead, m_a <- m_a (rho*_a + p_a / c0^2) / rho_a,
+        the same fixed point (rho_a at its target) reached from the same start."""
         f, P = self.fluid, self.params
         hydrostatic = self.scene["initial"]["kind"] == "hydrostatic"
         dummies = np.empty(f.n)
         for _ in range(max_iterations):
-            self._call("density", f_m=np.zeros(f.n), f_rho=dummies)
-            fluid_sum = (f.rho - dummies) / f.m
             p = (buoyant_pressure(self.scene, f.x, f.y, P.gravity, self._buoyant_rho_b(self.p_th_ratio))
                  if hydrostatic else 0.0)
-            m = (f.rho_rest + p / (P.c0 * P.c0) - dummies) / fluid_sum
+            if self.cfg.rest_volume_density:
+                m = f.m * (f.rho_rest + p / (P.c0 * P.c0)) / f.rho    # f.rho of this masses' evaluation
+            else:
+                self._call("density", f_m=np.zeros(f.n), f_rho=dummies)
+                fluid_sum = (f.rho - dummies) / f.m
+                m = (f.rho_rest + p / (P.c0 * P.c0) - dummies) / fluid_sum
             change = float(np.max(np.abs(m / f.m - 1.0)))
             f.m = m
             self.rest_state.mass = math.fsum(f.m)

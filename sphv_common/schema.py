@@ -160,6 +160,10 @@ NUMERICS_SECTION = {
                           minimum=0.0, maximum=0.25, exclusive_minimum=True),
     "force_safety": Field("float", 0.25, "body-force limit: dt <= force_safety sqrt(h / |a|max)", minimum=0.0, maximum=1.0, exclusive_minimum=True),
     "density": Field("str", "summation", "density scheme", choices=("summation", "continuity")),
+    "density_weights": Field("str", "mass", "what a non-Boussinesq scene's summation density counts each fluid "
+                             "neighbour with: its mass, rho_a = sum_b m_b W_ab, or its rest volume, "
+                             "rho_a = rho*_a sum_b V*_b W_ab (sph_core.effects.continuity)",
+                             choices=("mass", "rest_volume")),
     "delta": Field("float", 0.1, "delta-SPH density diffusion coefficient (continuity only)", minimum=0.0),
     "background_pressure": Field("float", 0.0, "background pressure over rho0 c0^2", minimum=0.0, maximum=1.0),
     "laplacian": Field("str", "renormalised", "viscous and conductive operators (sph_core.laplacian): a "

@@ -5,6 +5,26 @@ Revenga 2003): rho_a = m_a sum_b W_ab, the sum running over fluid and wall
 particles; a particle keeps its mass, and its density follows the number
 density of its neighbourhood.
 
+Beyond Boussinesq (effect ``buoyancy_nonboussinesq``) each particle has its own
+rest density rho*_a (:mod:`.variable_density`), and with
+``numerics.density_weights = "rest_volume"`` a neighbour is counted with its
+rest volume V*_b = m_b / rho*_b instead of its mass:
+
+    rho_a = rho*_a J_a,   J_a = sum_f V*_f W_af + V_lat sum_d W_ad,
+
+J_a the kernel average of the compression V*/V (a dummy fills its lattice
+site, V_lat). The mass form rho_a = sum_b m_b W_ab is the kernel average of
+the density field, rho(x_a) + (h^2 / 2) m2 lap rho + ..., so at rest it
+differs from rho*_a by the curvature of the rest-density profile, and the
+equation of state turns that into a pressure c0^2 (h^2 / 2) m2 lap rho* that
+grows with c0 and not with the flow: in a cold boundary layer at epsilon =
+0.6 (rho* 2.5 times the mean at the wall) it is the pressure noise of the
+first rows. J_a is 1 wherever the particles fill their rest volumes, whatever
+the profile of rho*, so p_a = c0^2 rho*_a (J_a - 1) carries compression only.
+With a uniform rho* (the Boussinesq limit) and equal masses the two are the
+same sum. The default stays ``"mass"`` (every record was computed with it);
+the measurements that compare the two are in the README.
+
 Continuity (option ``numerics.density = "continuity"``):
 
     drho_a/dt = rho_a sum_b V_b (v_a - v_b) . grad_a W_ab
@@ -67,6 +87,12 @@ def terms(cfg):
     from ..kernel import KERNEL_SUM
     if not cfg.moving and not cfg.initial:
         return []
+    if cfg.variable_density and not cfg.initial and cfg.rest_volume_density:
+        return [KERNEL_SUM, Term("summation density of rest volumes", "density",
+                                 "rho_a = rho*_a V_lat (sum_f v*_f W_af + sum_d W_ad), v* = V* / V_lat (self included)",
+                                 acc={"sv": "d_v_rest * w(0.0, ha)", "sw": "0.0"},
+                                 pair={"fluid": "sv += s_v_rest[b] * wab", "walls": "sw += wab"},
+                                 finish="t_rho[a] = d_rho_rest * prm_v_lat * (sv + sw)")]
     if cfg.variable_density and not cfg.initial:
         return [KERNEL_SUM, Term("summation density, walls at their rest density", "density",
                                  "rho_a = m_a sum_f W_af + V_lat sum_d rho*_d W_ad (effects.variable_density)",
