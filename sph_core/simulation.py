@@ -327,10 +327,15 @@ class Simulation:
         masses change by less than ``tolerance`` (relative; each pass removes about 70 % of the
         remaining change: 20 passes from the lattice's masses at epsilon = 0.6).
 
-        With ``numerics.density_weights = "rest_volume"`` rho_a = rho*_a V_lat (sum_f v*_f W_af + sum_d W_ad)
-        and v*_f = m_f / (rho*_f V_lat) (:mod:`.effects.continuity`): a neighbour's mass enters through
-        its rest volume, so each pass scales the masses instead, m_a <- m_a (rho*_a + p_a / c0^2) / rho_a,
-        the same fixed point (rho_a at its target) reached from the same start."""
+        With ``numerics.density_weights = "rest_volume"`` rho_a = rho*_a (sum_f V*_f W_af + V_lat sum_d W_ad)
+        with V*_f = m_f / rho*_f (:mod:`.effects.continuity`): the masses enter through the neighbours'
+        rest volumes, a kernel matrix that smooths, so solving rho_a = rho*_a + p_a / c0^2 for them
+        exactly would be ill-conditioned (a scaling fixed point m_a <- m_a (rho*_a + p_a / c0^2) / rho_a
+        still changed them by 2e-4 after 100 passes at epsilon = 0.6, 16 per side). Each particle is given
+        its lattice site's volume at its target density instead, m_a = V_lat (rho*_a + p_a / c0^2): on the
+        lattice, whose kernel sums with the dummies' are 1 / V_lat, rho_a then misses its target only by
+        the kernel average of the compression p / (c0^2 rho*) about its own value (tests); the passes
+        converge P."""
         f, P = self.fluid, self.params
         hydrostatic = self.scene["initial"]["kind"] == "hydrostatic"
         dummies = np.empty(f.n)
@@ -338,7 +343,7 @@ class Simulation:
             p = (buoyant_pressure(self.scene, f.x, f.y, P.gravity, self._buoyant_rho_b(self.p_th_ratio))
                  if hydrostatic else 0.0)
             if self.cfg.rest_volume_density:
-                m = f.m * (f.rho_rest + p / (P.c0 * P.c0)) / f.rho    # f.rho of this masses' evaluation
+                m = self.lattice_volume * (f.rho_rest + p / (P.c0 * P.c0))
             else:
                 self._call("density", f_m=np.zeros(f.n), f_rho=dummies)
                 fluid_sum = (f.rho - dummies) / f.m

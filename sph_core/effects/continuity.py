@@ -10,10 +10,14 @@ rest density rho*_a (:mod:`.variable_density`), and with
 ``numerics.density_weights = "rest_volume"`` a neighbour is counted with its
 rest volume V*_b = m_b / rho*_b instead of its mass:
 
-    rho_a = rho*_a J_a,   J_a = sum_f V*_f W_af + V_lat sum_d W_ad,
+    rho_a = rho*_a J_a,   J_a = sum_f V*_f W_af + V_lat sum_d (1 + (p_d - p_b) / (c0^2 rho*_d)) W_ad,
 
-J_a the kernel average of the compression V*/V (a dummy fills its lattice
-site, V_lat). The mass form rho_a = sum_b m_b W_ab is the kernel average of
+J_a the kernel average of the compression V*/V: a dummy fills its lattice
+site, V_lat, compressed as its wall pressure p_d (:mod:`.walls`, the last
+evaluation's) says, so that a wall beside fluid compressed by p_b or by a
+hydrostatic pressure reads as equally compressed (counted at rest, it left
+the first rows a deficit of about the wall's share of the kernel, 0.4, times
+p / (c0^2 rho*): 4e-4 at p_b = 0.001 rho0 c0^2, a pull towards the wall). The mass form rho_a = sum_b m_b W_ab is the kernel average of
 the density field, rho(x_a) + (h^2 / 2) m2 lap rho + ..., so at rest it
 differs from rho*_a by the curvature of the rest-density profile, and the
 equation of state turns that into a pressure c0^2 (h^2 / 2) m2 lap rho* that
@@ -89,9 +93,11 @@ def terms(cfg):
         return []
     if cfg.variable_density and not cfg.initial and cfg.rest_volume_density:
         return [KERNEL_SUM, Term("summation density of rest volumes", "density",
-                                 "rho_a = rho*_a V_lat (sum_f v*_f W_af + sum_d W_ad), v* = V* / V_lat (self included)",
+                                 "rho_a = rho*_a V_lat (sum_f v*_f W_af + sum_d (1 + (p_d - p_b) / (c0^2 rho*_d)) W_ad), "
+                                 "v* = V* / V_lat (self included)",
                                  acc={"sv": "d_v_rest * w(0.0, ha)", "sw": "0.0"},
-                                 pair={"fluid": "sv += s_v_rest[b] * wab", "walls": "sw += wab"},
+                                 pair={"fluid": "sv += s_v_rest[b] * wab",
+                                       "walls": "sw += (1.0 + (s_p[b] - prm_p_b) / (prm_c0 * prm_c0 * s_rho_rest[b])) * wab"},
                                  finish="t_rho[a] = d_rho_rest * prm_v_lat * (sv + sw)")]
     if cfg.variable_density and not cfg.initial:
         return [KERNEL_SUM, Term("summation density, walls at their rest density", "density",
