@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from sph_core import diagnostics
+from sph_core.initial import buoyant_pressure
 from sph_core.integrator import kick_drift_kick
 from sph_core.simulation import Simulation
 from sph_core.timestep import stable_dt
@@ -195,8 +196,10 @@ def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
     rho* = rho0 P / T*, b . g_hat = (1 - T*/P) / (2 epsilon), whose integral for T* linear in y is
     p(y) = rho0 / (2 epsilon) [P ln(T*(1) / T*(y)) / (2 epsilon) - (1 - y)] (up to a constant). P is the
     mass-weighted mean T* (the masses follow rho*: heavier where it is cold), the walls start at their
-    temperatures (no ramp from a conduction start)."""
-    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", "run.wall_ramp=5", resolution=16)
+    temperatures (no ramp from a conduction start). The mass form of the summation density
+    (``numerics.density_weights = "mass"``), whose start is solved exactly."""
+    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", "run.wall_ramp=5", "numerics.density_weights='mass'",
+                  "numerics.background_pressure=0", resolution=16)
     f, P = sim.fluid, sim.params
     assert np.max(np.abs(f.T - (f.y - 0.5))) < 1e-12                    # the linear conduction profile
     Ts = 1.0 + 2.0 * EPS * f.T
@@ -221,6 +224,40 @@ def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
     assert sim.wall_ramp() == 1.0
     held = sim.held_temperature()
     assert np.nanmax(np.abs(np.abs(held) - 0.5)) == 0.0
+
+
+def test_a_stratified_start_with_rest_volumes_gives_each_particle_its_sites_volume():
+    """The scene's rest-volume summation (sph_core.effects.continuity): each particle gets its lattice site's
+    volume at its target density, m_a = V_lat (rho*_a + p_a / c0^2), exactly (the masses are not solved for:
+    the kernel matrix that maps them to densities is ill-conditioned). The density then misses its target
+    rho*_a + p_a / c0^2 (p_a the buoyant hydrostatic pressure of the test above) by the kernel average of
+    the compression about its own value and by the h that grows with a compressed rest volume (up to
+    1.0005 h here), so the start is not solved exactly and this test asserts only what is exact. Measured at
+    16 per side, the spread of c0^2 (rho - rho*) - p against the hydrostatic pressure's range: 4.5 % one row
+    and more from every wall, 10 % in the rows beside the adiabatic walls, 37 % in the first rows of the
+    fixed-temperature walls, whose dummies continue T* log-linearly: the start transient that the resting
+    test below sees (its goal is the motion that leaves, not this start)."""
+    sim = _cavity(*STRATIFIED, "fluid.properties='constant'", "run.wall_ramp=5", resolution=16)
+    f, P = sim.fluid, sim.params
+    assert sim.cfg.rest_volume_density and P.p_b > 0.0
+    Ts = 1.0 + 2.0 * EPS * f.T
+    P_th = sim.p_th_ratio
+    assert abs(P_th - math.fsum(f.m * Ts) / math.fsum(f.m)) < 1e-13
+    p_exact = P.rho0 / (2 * EPS) * (P_th * np.log(1.6 / Ts) / (2 * EPS) - (1.0 - f.y))
+    p_target = buoyant_pressure(sim.scene, f.x, f.y, P.gravity, sim._buoyant_rho_b(P_th))
+    assert np.ptp(p_target - p_exact) < 1e-9 * np.ptp(p_exact)              # the same pressure, up to a constant
+    assert np.max(np.abs(f.m / (sim.lattice_volume * (f.rho_rest + p_target / P.c0 ** 2)) - 1.0)) < 1e-9
+    assert np.max(np.abs(f.p - P.p_b - P.c0 ** 2 * (f.rho - f.rho_rest))) < 1e-12
+
+
+def test_the_rest_volume_sum_is_the_mass_sum_at_a_uniform_rest_density():
+    """With every rest density equal (T0 everywhere, adiabatic walls) and the lattice's equal masses the two
+    forms of the summation density are the same sum (sph_core.effects.continuity)."""
+    sets = ("domain.left.temperature=0", "domain.right.temperature=0")
+    rv, mass = _cavity(*sets), _cavity(*sets, "numerics.density_weights='mass'")
+    assert rv.cfg.rest_volume_density and not mass.cfg.rest_volume_density
+    assert np.ptp(rv.fluid.rho_rest) == 0.0
+    assert np.max(np.abs(rv.fluid.rho / mass.fluid.rho - 1.0)) < 1e-13
 
 
 def test_a_boussinesq_stratified_start_has_its_hydrostatic_pressure():
@@ -308,28 +345,27 @@ def test_the_compressible_stress_is_exact_on_the_lattice_interior_and_as_good_be
     assert np.max(err[first]) <= 1.5 * np.max(err[inner]), (np.max(err[first]), np.max(err[inner]))
 
 
-@pytest.mark.xfail(strict=True, reason="issue #9 must-show 4 not met: the resting stratified gas at epsilon = 0.6 "
-                   "does not stay at rest with the cavity's numerics (the conservative pressure gradient: at 20 per "
-                   "side the largest speed passes 0.03 U_b by t = 2 and the run diverges by t = 15; at 40 per side "
-                   "0.018 U_b at t = 20); numerics.pressure_gradient = 'corrected' holds 3.1e-3 (20 per side) and "
-                   "3.5e-4 U_b (40 per side) at t = 20, but with it the epsilon = 0.6 cavity at Ra 1e5 stops on "
-                   "the density monitor at t = 4.8 (50 per side). Measured 2026-12-25 (20 per side): even without "
-                   "shifting the first rows on the side walls at y = 0.375-0.425 speed up from 8.7e-4 (t = 0.5) to 1.5e-2 "
-                   "U_b (t = 1), about e^(5.7 t), where the start's dynamic pressure has its minimum (-0.047 rho0 "
-                   "U_b^2): a tensile instability of the conservative form under negative pressure; a background "
-                   "pressure of 0.0006 rho0 c0^2, enough to make p positive, removes it (1.0e-3 at t = 1.2), but "
-                   "with the shift the run still blows up near t = 14 (python -m verification.stratified_rest)")
 def test_a_resting_stratified_gas_at_epsilon_06_stays_at_rest():
     """Must-show 4: max |u| <= 1e-3 U_b after 20 buoyant time units from the stratified start (the scene
-    ``python -m verification.stratified_rest`` steps and watches)."""
+    ``python -m verification.stratified_rest`` steps and watches), and for the last 5 of them. With the
+    scene's rest-volume density and background pressure (sph_core.effects.continuity, the scene's numerics
+    comment) it is 9.9e-5 at t = 20 (20 per side); the start transient of the fixed-temperature walls' first
+    rows (the test above) peaks at 1.9e-3 near t = 0.2 and decays. Before them (mass form, p_b = 0) the
+    side walls' first rows grew as a tensile instability under the start's negative pressure and the run
+    diverged near t = 15."""
     sim = stratified_rest.simulation(20)
     f = sim.fluid
+    late = 0.0
     while sim.t < 20.0:
         kick_drift_kick(sim, stable_dt(sim))
         speed = float(np.sqrt(np.max(f.u * f.u + f.v * f.v)))
-        if not speed <= 1e-3:
+        if not speed <= 1.0:
             break
-    assert speed <= 1e-3, f"largest speed {speed:.3g} U_b at t = {sim.t:.3g}"
+        if sim.t >= 15.0:
+            late = max(late, speed)
+    assert sim.t >= 20.0, f"largest speed {speed:.3g} U_b at t = {sim.t:.3g}"
+    assert late <= 1e-3, f"largest speed {late:.3g} U_b over t = 15-20"
+    assert speed <= 1e-3
 
 
 @pytest.fixture(scope="module")
@@ -348,19 +384,22 @@ def test_the_conduction_limit_at_epsilon_06_has_the_exact_thermodynamic_pressure
     """With constant k the steady conduction profile is linear, T* = 1 + 2 eps (1/2 - x), and the cavity's
     fixed mass M = int p_th / (R T) dV = rho0 V gives p_th / p0 = 1 / <1/T*> = 2 eps / ln((1 + eps)/(1 - eps))
     (0.865617 at eps = 0.6; the FiPy reference's test_reference.py checks the same limit). Within 0.3 %,
-    issue #9 must-show 2's p_th goal: a case with no boundary layer to resolve must meet it. Measured +0.17 %
-    at 20 per side (+0.30 % at 16, -0.01 % at 25, -0.07 % at 32, -0.14 % at 40)."""
+    issue #9 must-show 2's p_th goal: a case with no boundary layer to resolve must meet it. Measured -0.04 %
+    at 20 per side with the scene's rest-volume density; with the mass form +0.17 % (+0.30 % at 16, -0.01 %
+    at 25, -0.07 % at 32, -0.14 % at 40)."""
     exact = 2.0 * EPS / math.log((1.0 + EPS) / (1.0 - EPS))
     assert abs(conduction_limit["p_th_ratio"] / exact - 1.0) <= 0.003
 
 
-@pytest.mark.xfail(strict=True, reason="nu_hot reads 1.0118 at 20 per side, 1.007-1.012 from 16 to 40 per side, "
+@pytest.mark.xfail(strict=True, reason="nu_hot reads 1.0110 and nu_cold 1.0194 at 20 per side with the scene's "
+                   "rest-volume density (energy imbalance 0.84 %). With the mass form, nu_hot read 1.0118 at 20 per "
+                   "side, 1.007-1.012 from 16 to 40 per side, "
                    "not converging (the Boussinesq cavity's 0.9988). The metric divides by the lattice's volume "
                    "fraction 1/1.0105 (h = 1.3 dx); the cold particles, packed closer under an h floored at the "
                    "lattice h (h/s up to 1.91), tile 1/1.0015 of their space; the harmonic mean of the lattice sums "
                    "across the conduction profile accounts for 0.21 % of the excess, the rest is not explained. "
                    "The adiabatic walls also pass 0.45 % of the heat at 20 per side (0.26 % at 40), both outwards "
-                   "(the Boussinesq image walls' leaks cancel), so nu_cold is lower (energy imbalance 0.40 %)")
+                   "(the Boussinesq image walls' leaks cancel), so nu_cold was lower (energy imbalance 0.40 %)")
 def test_the_conduction_limit_at_epsilon_06_has_nu_1(conduction_limit):
     """Issue #8 must-show 5's conduction limit, beyond Boussinesq: nu_hot within 0.5 % of 1."""
     assert abs(conduction_limit["nu_hot"] - 1.0) <= 0.005

@@ -14,10 +14,11 @@ rest volume V*_b = m_b / rho*_b instead of its mass:
 
 J_a the kernel average of the compression V*/V: a dummy fills its lattice
 site, V_lat, compressed as its wall pressure p_d (:mod:`.walls`, the last
-evaluation's) says, so that a wall beside fluid compressed by p_b or by a
-hydrostatic pressure reads as equally compressed (counted at rest, it left
+evaluation's) says, so that a wall beside fluid compressed by a hydrostatic
+or dynamic pressure reads as equally compressed (counted at rest, it leaves
 the first rows a deficit of about the wall's share of the kernel, 0.4, times
-p / (c0^2 rho*): 4e-4 at p_b = 0.001 rho0 c0^2, a pull towards the wall). The mass form rho_a = sum_b m_b W_ab is the kernel average of
+(p - p_b) / (c0^2 rho*); the background pressure p_b itself compresses
+nothing, J_a = 1 at p_a = p_b). The mass form rho_a = sum_b m_b W_ab is the kernel average of
 the density field, rho(x_a) + (h^2 / 2) m2 lap rho + ..., so at rest it
 differs from rho*_a by the curvature of the rest-density profile, and the
 equation of state turns that into a pressure c0^2 (h^2 / 2) m2 lap rho* that
@@ -26,8 +27,9 @@ grows with c0 and not with the flow: in a cold boundary layer at epsilon =
 first rows. J_a is 1 wherever the particles fill their rest volumes, whatever
 the profile of rho*, so p_a = c0^2 rho*_a (J_a - 1) carries compression only.
 With a uniform rho* (the Boussinesq limit) and equal masses the two are the
-same sum. The default stays ``"mass"`` (every record was computed with it);
-the measurements that compare the two are in the README.
+same sum (tests). The default is ``"mass"``; the two non-Boussinesq scenes
+choose ``"rest_volume"``, with the measurements that compare the two in the
+README ("Rest-volume density").
 
 Continuity (option ``numerics.density = "continuity"``):
 
