@@ -20,11 +20,11 @@ the largest speed is 8.7e-4 at t = 0.5 (on the side walls' first row, y = 0.375)
 everywhere) it is 1.0e-3 at t = 1.2 (on the bottom wall), and with ``numerics.pressure_gradient=corrected``
 instead 2.8e-3. As shipped (with the shift) the largest speed is 2.8e-2 at t = 2 and the run blows up
 near t = 15; with the background pressure as well, near t = 14. Those runs used the mass form of the summation
-density. With the scene's rest-volume density and background pressure (``numerics.density_weights =
-"rest_volume"``, ``background_pressure = 0.001``; sph_core.effects.continuity) the largest speed is 9.9e-5 U_b at
-t = 20 (20 per side; 1.8e-4 at 40 per side), after a start transient that peaks at 1.9e-3 (1.6e-3) near
-t = 0.2; with the rest-volume density alone (p_b = 0, the dummies then counted uncompressed), 2.3e-2 at t = 20 (20
-per side).
+density. With the scene's rest-volume density (``numerics.density_weights = "rest_volume"``;
+sph_core.effects.continuity) the largest speed is 2.7e-2 U_b at t = 20 (20 per side), on the side walls'
+first rows at y = 0.32-0.37; adding ``--set numerics.background_pressure=0.001`` it is 9.9e-5 at t = 20 (1.8e-4
+at 40 per side), after a start transient that peaks at 1.9e-3 (1.6e-3) near t = 0.2. The scenes carry no
+background pressure: it moves nu_hot at epsilon 0.005 by -0.69 % from the Boussinesq scene's (40 per side).
 """
 from __future__ import annotations
 
