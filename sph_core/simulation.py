@@ -327,15 +327,18 @@ class Simulation:
         masses change by less than ``tolerance`` (relative; each pass removes about 70 % of the
         remaining change: 20 passes from the lattice's masses at epsilon = 0.6).
 
-        With ``numerics.density_weights = "rest_volume"`` rho_a = rho*_a (sum_f V*_f W_af + V_lat sum_d W_ad)
-        with V*_f = m_f / rho*_f (:mod:`.effects.continuity`): the masses enter through the neighbours'
-        rest volumes, a kernel matrix that smooths, so solving rho_a = rho*_a + p_a / c0^2 for them
-        exactly would be ill-conditioned (a scaling fixed point m_a <- m_a (rho*_a + p_a / c0^2) / rho_a
-        still changed them by 2e-4 after 100 passes at epsilon = 0.6, 16 per side). Each particle is given
-        its lattice site's volume at its target density instead, m_a = V_lat (rho*_a + p_a / c0^2): on the
-        lattice, whose kernel sums with the dummies' are 1 / V_lat, rho_a then misses its target only by
-        the kernel average of the compression p / (c0^2 rho*) about its own value (tests); the passes
-        converge P."""
+        With ``numerics.density_weights = "rest_volume"`` rho_a = rho*_a (sum_f V*_f W_af + sum_d V_d W_ad)
+        with V*_f = m_f / rho*_f and V_d the dummies' compressed lattice volume (:mod:`.effects.continuity`):
+        the masses enter through the neighbours' rest volumes, a kernel matrix that smooths, so solving
+        rho_a = rho*_a + p_a / c0^2 for them exactly is ill-conditioned (a scaling fixed point
+        m_a <- m_a (rho*_a + p_a / c0^2) / rho_a brought the miss down to 3.4 % of the hydrostatic range after
+        20 passes and then drifted away again, at epsilon = 0.6, 16 per side). Each particle is given its lattice site's
+        volume at its target density instead, m_a = V_lat (rho*_a + p_a / c0^2), and the passes converge P.
+        On the lattice, whose kernel sums with the dummies' are 1 / V_lat, rho_a then misses its target by
+        the kernel average of the compression about its own value, by the h that grows with a compressed
+        rest volume, and, in the first rows of a fixed-temperature wall, by the dummies' continued rest
+        density: measured, 4.5 %, 10 % and 37 % of the hydrostatic pressure's range inside, beside the
+        adiabatic walls and in those first rows (``tests/test_nonboussinesq.py``)."""
         f, P = self.fluid, self.params
         hydrostatic = self.scene["initial"]["kind"] == "hydrostatic"
         dummies = np.empty(f.n)
