@@ -199,7 +199,7 @@ def test_a_stratified_start_is_at_rest_density_plus_its_hydrostatic_pressure():
     temperatures (no ramp from a conduction start). The mass form of the summation density
     (``numerics.density_weights = "mass"``), whose start is solved exactly."""
     sim = _cavity(*STRATIFIED, "fluid.properties='constant'", "run.wall_ramp=5", "numerics.density_weights='mass'",
-                  "numerics.background_pressure=0", resolution=16)
+                  resolution=16)
     f, P = sim.fluid, sim.params
     assert np.max(np.abs(f.T - (f.y - 0.5))) < 1e-12                    # the linear conduction profile
     Ts = 1.0 + 2.0 * EPS * f.T

@@ -24,8 +24,12 @@ differs from rho*_a by the curvature of the rest-density profile, and the
 equation of state turns that into a pressure c0^2 (h^2 / 2) m2 lap rho* that
 grows with c0 and not with the flow: in a cold boundary layer at epsilon =
 0.6 (rho* 2.5 times the mean at the wall) it is the pressure noise of the
-first rows. J_a is 1 wherever the particles fill their rest volumes, whatever
-the profile of rho*, so p_a = c0^2 rho*_a (J_a - 1) carries compression only.
+first rows. In the continuum J_a is 1 wherever the particles fill their rest
+volumes, whatever the profile of rho*, so p_a = c0^2 rho*_a (J_a - 1) carries
+compression only; on particles the kernel's lattice sum, which depends on the
+spacing against h, still misses (columns spaced to fill rest volumes with T*
+from 1 to 0.7, 40 per side: 3.1e-3 inside, against 4.3e-3 for the mass form;
+an ad-hoc script, not shipped).
 With a uniform rho* (the Boussinesq limit) and equal masses the two are the
 same sum (tests). The default is ``"mass"``; the two non-Boussinesq scenes
 choose ``"rest_volume"``, with the measurements that compare the two in the
