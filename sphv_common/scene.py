@@ -167,6 +167,9 @@ def _check_effects(scene: dict) -> None:
             if theta is not None and 1.0 + 2.0 * eps * theta <= 0.0:
                 raise SceneError(key, f"theta = {theta!r} gives T = T0 (1 + 2 epsilon theta) <= 0 K at epsilon = "
                                       f"{eps!r}; accepted: theta > {-0.5 / eps:.6g}")
+    if scene["numerics"]["density_weights"] != "mass" and "buoyancy_nonboussinesq" not in eff:
+        raise SceneError("numerics.density_weights", f"{scene['numerics']['density_weights']!r} needs effect "
+                         "'buoyancy_nonboussinesq' (at one rest density it is the mass form); accepted here: 'mass'")
     if "buoyancy_boussinesq" in eff and "buoyancy_nonboussinesq" in eff:
         raise SceneError("effects", "choose one of 'buoyancy_boussinesq' and 'buoyancy_nonboussinesq'")
     if fluid["properties"] != "constant" and "variable_properties" not in eff:

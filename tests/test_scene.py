@@ -49,6 +49,7 @@ def test_overrides_use_dotted_paths_and_toml_values():
     (BASE | {"effects": ["pressure", "conduction"]}, "fluid.Pr", "conduction"),
     (BASE | {"domain": {"left": {"kind": "periodic"}}}, "domain.right.kind", "pairs"),
     (BASE | {"effects": ["pressure", "body_force"]}, "body_force.g", "non-zero"),
+    (BASE | {"numerics": {"density_weights": "rest_volume"}}, "numerics.density_weights", "buoyancy_nonboussinesq"),
 ])
 def test_bad_input_names_the_key(raw, key, words):
     err = _err(raw)
