@@ -25,6 +25,21 @@ def test_rows_lie_in_their_bins_and_the_shift_velocity_is_the_shift():
         assert np.all(m["weight"] > 0)
         assert np.all((m["d"] >= np.arange(4)) & (m["d"] < np.arange(4) + 1))
         assert np.any(m["du_n"] != 0.0) == shifted
+        assert np.any(m["gain"] != 0.0) == shifted      # the correction of the shifted velocities
+
+
+def test_rows_of_another_width_and_a_kept_velocity_gain_nothing():
+    """Rows half a dx wide hold their own distances, and the non-Boussinesq scene runs through the same
+    path (rho/rho* - 1 there); the gain is the shift's velocity correction, so it is zero where the
+    scene asks the shift to move no particle (shifting_factor = 0)."""
+    sim = Simulation(load_scene("verification/scenes/cavity_nonboussinesq.toml",
+                                ["resolution=12", "fluid.epsilon=0.3", "numerics.shifting_factor=0"]))
+    m = wall_rows.row_means(sim, 0.4, 0.2, "right", 4, (0.2, 0.8), width=0.5)
+    held = m["weight"] > 0
+    assert held.sum() >= 2
+    assert np.all((m["d"][held] >= 0.5 * np.arange(4)[held]) & (m["d"][held] < 0.5 * np.arange(4)[held] + 0.5))
+    assert np.all(m["gain"][held] == 0.0) and np.all(m["du_n"][held] == 0.0)
+    assert np.all(np.abs(m["rho"][held]) < 0.02)        # against each particle's own rest density
 
 
 def test_the_command_prints_its_rows_and_refuses_a_window_longer_than_the_run(capsys):
@@ -37,3 +52,7 @@ def test_the_command_prints_its_rows_and_refuses_a_window_longer_than_the_run(ca
     with pytest.raises(SystemExit) as exc:
         wall_rows.main(["--t-end", "1", "--average", "2"])
     assert exc.value.code == 2
+    for bad in (["--scene", "taylor_green"], ["--scene", "no_such_scene"], ["--row-width", "0"]):
+        with pytest.raises(SystemExit) as exc:
+            wall_rows.main(["--t-end", "0.1", "--average", "0.1", *bad])
+        assert exc.value.code == 2
