@@ -28,7 +28,7 @@ def test_rows_lie_in_their_bins_and_the_shift_velocity_is_the_shift():
         assert np.any(m["gain"] != 0.0) == shifted      # the correction of the shifted velocities
 
 
-def test_rows_of_another_width_and_a_kept_velocity_gain_nothing():
+def test_rows_of_another_width_and_a_shift_that_moves_nothing_gain_nothing():
     """Rows half a dx wide hold their own distances, and the non-Boussinesq scene runs through the same
     path (rho/rho* - 1 there); the gain is the shift's velocity correction, so it is zero where the
     scene asks the shift to move no particle (shifting_factor = 0)."""

@@ -77,17 +77,19 @@ def row_means(sim, t_end: float, average: float, side: str, rows: int, along: tu
                          T=f.T[keep] if f.T is not None else np.zeros(int(keep.sum())))
 
     def shift_and_take(dt):
+        if not taken.get("on"):
+            shift(dt)
+            return
         before = (f.x, f.y)[normal].copy()
         u0, v0 = f.u.copy(), f.v.copy()
         shift(dt)
-        if taken.get("on"):
-            keep = taken["keep"]
-            taken["du_n"] = sign * ((f.x, f.y)[normal] - before)[keep] / dt
-            s2 = (u0 * u0 + v0 * v0)[keep]
-            fed = ((f.u - u0) * u0 + (f.v - v0) * v0)[keep]
-            taken["gain"] = np.divide(fed, dt * s2, out=np.zeros_like(s2), where=s2 > 0.0)
-            taken["u_n"] = sign * (f.u, f.v)[normal][keep]
-            taken["Tdu_n"] = taken["T"] * taken["du_n"]
+        keep = taken["keep"]
+        taken["du_n"] = sign * ((f.x, f.y)[normal] - before)[keep] / dt
+        s2 = (u0 * u0 + v0 * v0)[keep]
+        fed = ((f.u - u0) * u0 + (f.v - v0) * v0)[keep]
+        taken["gain"] = np.divide(fed, dt * s2, out=np.zeros_like(s2), where=s2 > 0.0)
+        taken["u_n"] = sign * (f.u, f.v)[normal][keep]
+        taken["Tdu_n"] = taken["T"] * taken["du_n"]
 
     sim.evaluate, sim.shift = evaluate_and_take, shift_and_take
     try:
